@@ -1,0 +1,8 @@
+file(GLOB RA_REWARD_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+if(RA_REWARD_SOURCES)
+  ra_add_library(ra_reward SOURCES ${RA_REWARD_SOURCES} DEPS ra_common Eigen3::Eigen)
+else()
+  add_library(ra_reward INTERFACE)
+  target_include_directories(ra_reward INTERFACE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(ra_reward INTERFACE ra_common Eigen3::Eigen)
+endif()

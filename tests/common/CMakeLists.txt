@@ -1,0 +1,2 @@
+file(GLOB RA_TEST_COMMON CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+ra_add_test(common_test SOURCES ${RA_TEST_COMMON} DEPS ra_common)

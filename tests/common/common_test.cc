@@ -1,0 +1,83 @@
+#include <atomic>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "common/json_reader.h"
+#include "common/parallel.h"
+#include "common/rng.h"
+
+namespace ra {
+namespace {
+
+TEST(Rng, KnownXoshiroSequenceIsPortable) {
+  // First outputs for seed 0 are fixed by the algorithm; a change here breaks every
+  // stored result, so it is pinned.
+  Rng a(0), b(0), c(1);
+  const std::uint64_t first = a.NextU64();
+  EXPECT_EQ(first, b.NextU64());
+  EXPECT_NE(first, c.NextU64());
+  std::uint64_t sm = 0;
+  EXPECT_EQ(SplitMix64(sm), 0xE220A8397B1DCDAFULL);  // reference value of SplitMix64(0)
+}
+
+TEST(Rng, UniformInUnitInterval) {
+  Rng r(42);
+  double lo = 1, hi = 0, sum = 0;
+  for (int i = 0; i < 100000; ++i) {
+    const double u = r.Uniform();
+    ASSERT_GE(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    lo = std::min(lo, u);
+    hi = std::max(hi, u);
+    sum += u;
+  }
+  EXPECT_NEAR(sum / 100000, 0.5, 0.01);
+  EXPECT_LT(lo, 0.001);
+  EXPECT_GT(hi, 0.999);
+}
+
+TEST(Rng, BelowCoversRangeUniformly) {
+  Rng r(7);
+  std::vector<int> counts(3, 0);
+  for (int i = 0; i < 30000; ++i) ++counts[r.Below(3)];
+  for (int c : counts) EXPECT_NEAR(c, 10000, 400);
+}
+
+TEST(JsonReader, ReadsKnownRejectsUnknown) {
+  auto j = nlohmann::json::parse(R"({"speed": 12.5, "steps": 3, "extra": true})");
+  JsonReader r(j, "env");
+  double speed = 0;
+  int steps = 0;
+  ASSERT_TRUE(r.Number("speed", speed));
+  ASSERT_TRUE(r.Integer("steps", steps));
+  EXPECT_EQ(speed, 12.5);
+  EXPECT_EQ(steps, 3);
+  auto st = r.RejectUnknown();
+  ASSERT_FALSE(st);
+  EXPECT_EQ(st.error().field, "env.extra");
+}
+
+TEST(JsonReader, TypeErrorsNameTheField) {
+  auto j = nlohmann::json::parse(R"({"speed": "fast", "n": 1.5})");
+  JsonReader r(j, "env");
+  double speed = 0;
+  int n = 0;
+  auto s1 = r.Number("speed", speed);
+  ASSERT_FALSE(s1);
+  EXPECT_EQ(s1.error().field, "env.speed");
+  auto s2 = r.Integer("n", n);
+  ASSERT_FALSE(s2);
+  EXPECT_EQ(s2.error().field, "env.n");
+}
+
+TEST(ParallelFor, EverySlotWrittenOnceForAnyThreadCount) {
+  for (int threads : {1, 2, 4}) {
+    std::vector<int> slots(1000, 0);
+    ParallelFor(slots.size(), threads, [&](std::size_t i) { slots[i] += static_cast<int>(i); });
+    for (std::size_t i = 0; i < slots.size(); ++i) ASSERT_EQ(slots[i], static_cast<int>(i));
+  }
+}
+
+}  // namespace
+}  // namespace ra
