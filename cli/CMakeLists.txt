@@ -1,0 +1,12 @@
+# The `rewardaudit` executable: main plus one cmd_*.cc per subcommand. Each command file
+# registers itself (command_registry.h), so adding a command touches no other file.
+file(GLOB RA_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_executable(rewardaudit ${RA_CLI_SOURCES})
+target_compile_options(rewardaudit PRIVATE ${RA_WARNINGS})
+set_target_properties(rewardaudit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(rewardaudit PRIVATE CLI11::CLI11 fmt::fmt)
+foreach(lib ra_service ra_baselines ra_mcts ra_dqn ra_solvers ra_sim ra_reward ra_common)
+  if(TARGET ${lib})
+    target_link_libraries(rewardaudit PRIVATE ${lib})
+  endif()
+endforeach()
