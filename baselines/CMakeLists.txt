@@ -1,0 +1,5 @@
+file(GLOB RA_BASELINES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+ra_add_library(ra_baselines SOURCES ${RA_BASELINES_SOURCES} DEPS ra_sim ra_reward ra_common)
+if(TARGET ra_solvers)
+  target_link_libraries(ra_baselines PUBLIC ra_solvers)
+endif()

@@ -1,0 +1,56 @@
+// Reference policies: the sanity floor (`hold`: never steer) and ceiling (pure pursuit)
+// of every ranking, plus a uniformly random policy for learning baselines.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "common/error.h"
+#include "common/rng.h"
+#include "sim/policy.h"
+
+namespace ra::baselines {
+
+class HoldPolicy : public sim::Policy {
+ public:
+  int Act(const sim::LaneEnv&) override { return sim::kHoldAction; }
+};
+
+class RandomPolicy : public sim::Policy {
+ public:
+  explicit RandomPolicy(std::uint64_t seed) : seed_(seed), rng_(seed) {}
+  // Each episode draws from a stream of (seed, track seed): episodes are independent of
+  // the order they run in.
+  void BeginEpisode(const sim::LaneEnv& env) override;
+  int Act(const sim::LaneEnv&) override { return static_cast<int>(rng_.Below(sim::kNumActions)); }
+
+ private:
+  std::uint64_t seed_;
+  Rng rng_;
+};
+
+// Geometric pure pursuit on the bicycle: aim at the centerline point `lookahead` metres
+// ahead of the projection, wanted steering δ* = atan(2 L sin α / ℓ) with L = l_f + l_r,
+// α the angle to that point and ℓ its distance; the action is the discrete increment
+// whose resulting steering is nearest δ* (hold on ties).
+class PurePursuitPolicy : public sim::Policy {
+ public:
+  // lookahead <= 0 means "max(6 m, 0.8 s × speed)".
+  explicit PurePursuitPolicy(double lookahead = 0.0) : lookahead_(lookahead) {}
+  int Act(const sim::LaneEnv& env) override;
+  // The continuous steering the controller wants in the current state, rad.
+  double WantedSteering(const sim::LaneEnv& env) const;
+
+ private:
+  double lookahead_;
+};
+
+// "hold", "pure-pursuit", "random" (random uses `seed`).
+Result<std::unique_ptr<sim::Policy>> MakeReferencePolicy(const std::string& name,
+                                                          std::uint64_t seed = 0);
+
+// Chooses the action whose clamped steering is nearest `wanted` (hold on ties).
+int NearestSteeringAction(double delta, double wanted, const sim::EnvConfig& config);
+
+}  // namespace ra::baselines

@@ -1,0 +1,12 @@
+find_package(benchmark REQUIRED)
+
+# ra_add_bench(name SOURCES... DEPS...)
+function(ra_add_bench name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_compile_options(${name} PRIVATE ${RA_WARNINGS})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endfunction()
+
+ra_add_bench(bench_sim SOURCES bench_sim.cc DEPS ra_sim ra_baselines)

@@ -1,0 +1,153 @@
+#include "sim/lane_env.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/check.h"
+#include "sim/angles.h"
+#include "sim/bicycle.h"
+#include "sim/fast_atan2.h"
+
+namespace ra::sim {
+
+using reward::Var;
+
+LaneEnv::LaneEnv(std::shared_ptr<const Track> track, const EnvConfig& config,
+                 std::shared_ptr<const reward::RewardFn> reward)
+    : track_(std::move(track)), config_(config) {
+  RA_CHECK(track_ != nullptr);
+  // Lookahead points must exist for every state of the episode.
+  end_s_ = track_->length() - 8.0 * config_.lookahead - track_->spacing();
+  set_reward(std::move(reward));
+  Reset();
+}
+
+LaneEnv LaneEnv::ForSeed(std::uint64_t seed, const EnvConfig& config,
+                         std::shared_ptr<const reward::RewardFn> reward) {
+  return LaneEnv(std::make_shared<const Track>(Track::Generate(seed, config)), config,
+                 std::move(reward));
+}
+
+void LaneEnv::set_reward(std::shared_ptr<const reward::RewardFn> reward) {
+  reward_ = std::move(reward);
+  needed_ = reward_ ? reward_->UsedVariables() : 0;
+}
+
+Observation LaneEnv::Reset() {
+  const TrackPoint& p0 = track_->point(0);
+  const StartState start = track_->start();
+  state_ = EnvState{};
+  state_.x = p0.x - std::sin(p0.theta) * start.offset;
+  state_.y = p0.y + std::cos(p0.theta) * start.offset;
+  state_.theta = p0.theta + start.heading;
+  const Projection proj = track_->Project(state_.x, state_.y, 0);
+  state_.s = proj.s;
+  state_.d = proj.d;
+  state_.psi = WrapAngle(state_.theta - proj.theta);
+  state_.kappa = proj.kappa;
+  state_.proj_index = proj.index;
+  return Observe();
+}
+
+Observation LaneEnv::Reset(std::uint64_t seed) {
+  if (track_->seed() != seed || track_->size() < 2) {
+    *this = ForSeed(seed, config_, reward_);
+  }
+  return Reset();
+}
+
+std::pair<double, double> LaneEnv::Transition(int action) {
+  RA_CHECK(action >= 0 && action < kNumActions);
+  RA_CHECK_MSG(!done(), "Step called on a finished episode");
+  EnvState& s = state_;
+  const double ddelta = kActionSign[static_cast<std::size_t>(action)] * config_.steer_step;
+  const double delta = std::clamp(s.delta + ddelta, -config_.delta_max, config_.delta_max);
+  const BicycleParams params{config_.speed, config_.lf, config_.lr, config_.dt};
+  if (delta != s.delta) {
+    s.delta = delta;
+    s.beta = SideSlip(delta, params);
+    s.sin_beta = std::sin(s.beta);
+    s.cos_beta = std::cos(s.beta);
+  }
+  const BicycleState<double> next =
+      BicycleStepFromSlip(BicycleState<double>{s.x, s.y, s.theta}, s.beta, s.sin_beta, params);
+  s.x = next.x;
+  s.y = next.y;
+  s.theta = next.theta;
+  const Projection proj = track_->Project(s.x, s.y, s.proj_index);
+  const double progress = proj.s - s.s;
+  s.s = proj.s;
+  s.d = proj.d;
+  s.psi = WrapAngle(s.theta - proj.theta);
+  s.kappa = proj.kappa;
+  s.proj_index = proj.index;
+  s.t += 1;
+  s.terminated = std::abs(s.d) > config_.lane_half_width;
+  s.truncated = !s.terminated && (s.t >= config_.max_steps || s.s >= end_s_);
+  return {ddelta, progress};
+}
+
+void LaneEnv::FillLookahead(double* out) const {
+  // Angles in the vehicle frame need no wrapping: atan2 already lands in (-π, π]. The
+  // points are gathered first so the eight atan2s run as one vectorised loop.
+  const double c = std::cos(state_.theta), sn = std::sin(state_.theta);
+  double fwd[8], left[8];
+  for (int k = 0; k < 8; ++k) {
+    const TrackPoint p = track_->At(state_.s + (k + 1) * config_.lookahead);
+    const double dx = p.x - state_.x, dy = p.y - state_.y;
+    fwd[k] = dx * c + dy * sn;
+    left[k] = dy * c - dx * sn;
+  }
+  for (int k = 0; k < 8; ++k) out[k] = FastAtan2(left[k], fwd[k]);
+}
+
+Observation LaneEnv::Observe() const {
+  Observation obs;
+  obs[0] = std::abs(state_.d);
+  obs[1] = state_.psi;
+  FillLookahead(obs.data() + 2);
+  return obs;
+}
+
+reward::StepVars LaneEnv::CurrentVars(double ddelta, double progress) const {
+  reward::StepVars v;
+  v[Var::kD] = state_.d;
+  v[Var::kPsi] = state_.psi;
+  v[Var::kV] = config_.speed;
+  v[Var::kVx] = config_.speed * state_.cos_beta;
+  v[Var::kVy] = config_.speed * state_.sin_beta;
+  v[Var::kDelta] = state_.delta;
+  v[Var::kDdelta] = ddelta;
+  v[Var::kKappa] = state_.kappa;
+  v[Var::kProgress] = progress;
+  v[Var::kT] = state_.t;
+  v[Var::kW] = config_.lane_half_width;
+  v[Var::kOffTrack] = state_.terminated ? 1.0 : 0.0;
+  v[Var::kTruncated] = state_.truncated ? 1.0 : 0.0;
+  return v;
+}
+
+StepOutcome LaneEnv::Advance(int action) {
+  const auto [ddelta, progress] = Transition(action);
+  StepOutcome out{0.0, state_.terminated, state_.truncated};
+  if (reward_) {
+    reward::StepVars v = CurrentVars(ddelta, progress);
+    if (needed_ & reward::kLookMask) FillLookahead(&v[Var::kLook1]);
+    out.reward = reward_->Evaluate(v);
+  }
+  return out;
+}
+
+StepResult LaneEnv::Step(int action) {
+  const auto [ddelta, progress] = Transition(action);
+  StepResult r;
+  r.obs = Observe();
+  r.vars = CurrentVars(ddelta, progress);
+  std::copy(r.obs.begin() + 2, r.obs.end(), &r.vars[Var::kLook1]);
+  r.reward = reward_ ? reward_->Evaluate(r.vars) : 0.0;
+  r.terminated = state_.terminated;
+  r.truncated = state_.truncated;
+  return r;
+}
+
+}  // namespace ra::sim

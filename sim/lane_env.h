@@ -1,0 +1,105 @@
+// The lane-keeping environment with a gym-like interface (SPEC §2):
+// Reset() -> obs, Step(action) -> {obs, reward, terminated, truncated, vars}, plus a
+// plain-struct state that planners copy to branch (Clone / state() / Restore()).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+
+#include "reward/reward_fn.h"
+#include "reward/step_vars.h"
+#include "sim/env_config.h"
+#include "sim/track.h"
+
+namespace ra::sim {
+
+inline constexpr int kNumActions = 3;
+inline constexpr int kObsSize = 10;
+// Action index order (SPEC §2): 0 steers +steer_step, 1 holds, 2 steers -steer_step.
+inline constexpr std::array<double, kNumActions> kActionSign = {+1.0, 0.0, -1.0};
+inline constexpr int kHoldAction = 1;
+
+// Paper Eq. 1: [|d|, ψ, ψ*₁ … ψ*₈].
+using Observation = std::array<double, kObsSize>;
+
+// Everything that changes during an episode; copying it is a full snapshot.
+struct EnvState {
+  double x = 0;          // centre of mass, m
+  double y = 0;          // m
+  double theta = 0;      // heading, rad (continuous)
+  double delta = 0;      // steering angle, rad
+  double s = 0;          // arc length of the projection, m
+  double d = 0;          // signed lateral offset, m
+  double psi = 0;        // heading relative to the tangent, rad, in (-π, π]
+  double kappa = 0;      // curvature at the projection, 1/m
+  double beta = 0;       // side slip for the current δ, rad (cached: δ changes rarely)
+  double sin_beta = 0;   // sin β
+  double cos_beta = 1;   // cos β
+  int t = 0;             // steps taken
+  int proj_index = 0;    // polyline segment of the projection (search hint)
+  bool terminated = false;  // left the lane
+  bool truncated = false;   // max_steps or the track's end
+};
+
+struct StepOutcome {
+  double reward = 0;        // the reward function's value for this step (0 without one)
+  bool terminated = false;  // |d| > w after the step
+  bool truncated = false;   // max_steps reached or the track ended (never with terminated)
+};
+
+struct StepResult {
+  Observation obs{};
+  double reward = 0;
+  bool terminated = false;
+  bool truncated = false;
+  reward::StepVars vars;  // the reward's inputs for this step ("info")
+};
+
+class LaneEnv {
+ public:
+  LaneEnv(std::shared_ptr<const Track> track, const EnvConfig& config,
+          std::shared_ptr<const reward::RewardFn> reward = nullptr);
+
+  // Generates the track for `seed` (SPEC: same seed, same track and start for everyone).
+  static LaneEnv ForSeed(std::uint64_t seed, const EnvConfig& config,
+                         std::shared_ptr<const reward::RewardFn> reward = nullptr);
+
+  // Back to the track's seeded start.
+  Observation Reset();
+  // A new track for `seed`, then Reset().
+  Observation Reset(std::uint64_t seed);
+
+  StepResult Step(int action);
+  // Planner's step: no observation, lookahead angles only if the reward reads them.
+  StepOutcome Advance(int action);
+
+  Observation Observe() const;
+  // SPEC §3 variables for the current state; `ddelta`/`progress` from the last step.
+  reward::StepVars CurrentVars(double ddelta, double progress) const;
+
+  const EnvState& state() const { return state_; }
+  void Restore(const EnvState& state) { state_ = state; }
+  LaneEnv Clone() const { return *this; }
+  bool done() const { return state_.terminated || state_.truncated; }
+
+  const Track& track() const { return *track_; }
+  std::shared_ptr<const Track> shared_track() const { return track_; }
+  const EnvConfig& config() const { return config_; }
+  const reward::RewardFn* reward() const { return reward_.get(); }
+  void set_reward(std::shared_ptr<const reward::RewardFn> reward);
+
+ private:
+  // Advances the state and returns (ddelta, progress) of the step.
+  std::pair<double, double> Transition(int action);
+  void FillLookahead(double* out) const;
+
+  std::shared_ptr<const Track> track_;
+  EnvConfig config_;
+  std::shared_ptr<const reward::RewardFn> reward_;
+  reward::VarMask needed_ = 0;
+  double end_s_ = 0;  // the episode truncates once the projection passes this, m
+  EnvState state_;
+};
+
+}  // namespace ra::sim

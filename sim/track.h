@@ -1,0 +1,76 @@
+// A seeded lane-keeping track (SPEC §2): a centerline made of constant-curvature
+// segments of random length and curvature joined by linear curvature ramps (clothoids),
+// sampled every `sample_spacing` metres.
+//
+// Shape guarantee: whenever the track heading passes ±heading_limit the generator ends
+// the current segment and ramps to a curvature turning back, so |heading| stays below
+// π/2 (checked by a test on many seeds). The centerline is then a graph over its
+// initial direction and never crosses itself, so the nearest centerline point is unique
+// within the lane and local projection equals global projection.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "sim/env_config.h"
+
+namespace ra::sim {
+
+struct TrackPoint {
+  double x;      // m
+  double y;      // m
+  double theta;  // tangent angle, rad (continuous, not wrapped)
+  double kappa;  // curvature, 1/m (left turn > 0)
+};
+
+struct Projection {
+  int index;   // segment [index, index+1] of the sample polyline
+  double s;    // arc length of the foot point, m
+  double d;    // signed lateral offset, m (left of the tangent > 0)
+  double theta;  // tangent angle at the foot point, rad
+  double kappa;  // curvature at the foot point, 1/m
+};
+
+struct StartState {
+  double offset;   // d₀, m
+  double heading;  // ψ₀ relative to the tangent at s = 0, rad
+};
+
+class Track {
+ public:
+  // Deterministic: the same seed and generator fields give a bit-identical track on any
+  // platform. The length covers max_steps at `speed` plus the lookahead, with margin.
+  static Track Generate(std::uint64_t seed, const EnvConfig& config);
+
+  // A track from explicit samples (tests build straight lines and circles this way).
+  static Track FromPoints(std::vector<TrackPoint> points, double spacing, StartState start);
+
+  std::uint64_t seed() const { return seed_; }
+  double spacing() const { return spacing_; }
+  double length() const { return spacing_ * static_cast<double>(points_.size() - 1); }
+  int size() const { return static_cast<int>(points_.size()); }
+  const TrackPoint& point(int i) const { return points_[static_cast<std::size_t>(i)]; }
+  const std::vector<TrackPoint>& points() const { return points_; }
+  StartState start() const { return start_; }
+
+  // Interpolated centerline point at arc length s (clamped to the track), O(1).
+  TrackPoint At(double s) const;
+
+  // Foot point of (x, y), searching from `hint` (the previous segment index) along the
+  // polyline: O(1) amortised for a car that moves a few samples per step.
+  Projection Project(double x, double y, int hint) const;
+
+  // Reference: scan of every segment (for tests).
+  Projection ProjectBruteForce(double x, double y) const;
+
+ private:
+  Projection OnSegment(int i, double x, double y) const;
+
+  std::uint64_t seed_ = 0;
+  double spacing_ = 0.5;
+  std::vector<TrackPoint> points_;
+  StartState start_{};
+};
+
+}  // namespace ra::sim

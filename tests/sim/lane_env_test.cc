@@ -1,0 +1,190 @@
+#include "sim/lane_env.h"
+
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "baselines/reference_policies.h"
+#include "common/rng.h"
+#include "sim/angles.h"
+#include "sim/fast_atan2.h"
+#include "sim/episode.h"
+#include "test_tracks.h"
+
+namespace ra::sim {
+namespace {
+
+using testing::StraightTrack;
+
+TEST(LaneEnv, ObservationOnHandBuiltConfiguration) {
+  // Straight track along +x; car at offset d = 1 (left), heading 0.1 rad.
+  EnvConfig c;
+  LaneEnv env(StraightTrack(200, {1.0, 0.1}), c);
+  const Observation obs = env.Reset();
+  EXPECT_NEAR(obs[0], 1.0, 1e-12);  // |d|
+  EXPECT_NEAR(obs[1], 0.1, 1e-12);  // ψ
+  for (int k = 1; k <= 8; ++k) {
+    // Point k·5 m ahead on the centerline is at (5k, 0); the car at (0, 1) heading 0.1.
+    const double expected = std::atan2(-1.0, 5.0 * k) - 0.1;
+    EXPECT_NEAR(obs[static_cast<std::size_t>(1 + k)], expected, 1e-12) << k;
+  }
+}
+
+TEST(LaneEnv, StraightTrackHoldAdvancesExactly) {
+  EnvConfig c;
+  LaneEnv env(StraightTrack(300, {0.0, 0.0}), c);
+  env.Reset();
+  for (int n = 1; n <= 100; ++n) {
+    const StepResult r = env.Step(kHoldAction);
+    ASSERT_NEAR(env.state().x, n * c.speed * c.dt, 1e-9);
+    ASSERT_NEAR(env.state().y, 0.0, 1e-12);
+    ASSERT_NEAR(r.vars[reward::Var::kProgress], c.speed * c.dt, 1e-9);
+    ASSERT_FALSE(r.terminated);
+  }
+}
+
+TEST(LaneEnv, OffTrackExactlyWhenOffsetExceedsHalfWidth) {
+  EnvConfig c;
+  c.lane_half_width = 1.5;
+  LaneEnv env(StraightTrack(500, {0.0, 0.05}), c);
+  env.Reset();
+  // Heading 0.05 rad drifts left by v·dt·sin(0.05) ≈ 0.05 m per step.
+  while (!env.done()) {
+    const StepResult r = env.Step(kHoldAction);
+    EXPECT_EQ(r.terminated, std::abs(env.state().d) > c.lane_half_width);
+    EXPECT_FALSE(r.truncated);
+    EXPECT_EQ(r.vars.Flag(reward::Var::kOffTrack), r.terminated);
+  }
+  EXPECT_TRUE(env.state().terminated);
+  EXPECT_GT(env.state().d, 1.5);
+  EXPECT_LT(env.state().d, 1.5 + 0.06);
+}
+
+TEST(LaneEnv, TruncatesAtMaxSteps) {
+  EnvConfig c;
+  c.max_steps = 37;
+  LaneEnv env(StraightTrack(500), c);
+  env.Reset();
+  int steps = 0;
+  StepResult r;
+  while (!env.done()) {
+    r = env.Step(kHoldAction);
+    ++steps;
+  }
+  EXPECT_EQ(steps, 37);
+  EXPECT_TRUE(r.truncated);
+  EXPECT_FALSE(r.terminated);
+}
+
+TEST(LaneEnv, TruncatesAtTrackEnd) {
+  EnvConfig c;  // max_steps 1000 but the track is only 100 m long
+  LaneEnv env(StraightTrack(100), c);
+  env.Reset();
+  StepResult r;
+  while (!env.done()) r = env.Step(kHoldAction);
+  EXPECT_TRUE(r.truncated);
+  EXPECT_LT(env.state().t, 100);
+  // Lookahead must still lie on the track at the last state.
+  EXPECT_LE(env.state().s + 8 * c.lookahead, 100.0);
+}
+
+TEST(LaneEnv, SameSeedSameTrajectoryCloneBranchesIndependently) {
+  EnvConfig c;
+  LaneEnv a = LaneEnv::ForSeed(5, c), b = LaneEnv::ForSeed(5, c);
+  baselines::PurePursuitPolicy pp;
+  for (int i = 0; i < 200; ++i) {
+    const int action = pp.Act(a);
+    a.Step(action);
+    b.Step(action);
+    ASSERT_EQ(a.state().x, b.state().x);
+    ASSERT_EQ(a.state().y, b.state().y);
+  }
+  LaneEnv branch = a.Clone();
+  branch.Step(0);
+  branch.Step(0);
+  EXPECT_NE(branch.state().x, a.state().x);
+  const EnvState saved = a.state();
+  a.Step(2);
+  a.Restore(saved);
+  EXPECT_EQ(a.state().x, saved.x);
+  LaneEnv other = LaneEnv::ForSeed(6, c);
+  EXPECT_NE(other.Reset()[1], LaneEnv::ForSeed(5, c).Reset()[1]);
+}
+
+TEST(LaneEnv, SteeringIsClampedAndActionOrderIsPlusHoldMinus) {
+  EnvConfig c;
+  LaneEnv env(StraightTrack(2000), c);
+  env.Reset();
+  env.Step(0);
+  EXPECT_NEAR(env.state().delta, 0.1, 1e-12);
+  env.Step(2);
+  env.Step(2);
+  EXPECT_NEAR(env.state().delta, -0.1, 1e-12);
+  c.lane_half_width = 100;  // hard left turns must not end the episode here
+  LaneEnv env2(StraightTrack(2000), c);
+  for (int i = 0; i < 8; ++i) env2.Step(0);
+  EXPECT_NEAR(env2.state().delta, c.delta_max, 1e-12);
+}
+
+TEST(ReferencePolicies, PurePursuitKeepsTheLaneOnAtLeast95Of100Seeds) {
+  EnvConfig c;
+  int kept = 0;
+  baselines::PurePursuitPolicy pp;
+  for (std::uint64_t seed = 0; seed < 100; ++seed) {
+    LaneEnv env = LaneEnv::ForSeed(seed, c);
+    const EpisodeResult r = RunEpisode(env, pp);
+    if (!r.off_track && r.steps == c.max_steps) ++kept;
+  }
+  EXPECT_GE(kept, 95);
+}
+
+TEST(ReferencePolicies, HoldLeavesTheLaneOnCurvyTracks) {
+  EnvConfig c;
+  baselines::HoldPolicy hold;
+  double total = 0;
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    LaneEnv env = LaneEnv::ForSeed(seed, c);
+    total += RunEpisode(env, hold).steps;
+  }
+  EXPECT_LT(total / 20, 200);
+}
+
+TEST(Episode, TraceRecordsEveryStep) {
+  EnvConfig c;
+  c.max_steps = 50;
+  LaneEnv env = LaneEnv::ForSeed(2, c);
+  baselines::PurePursuitPolicy pp;
+  const EpisodeResult r = RunEpisode(env, pp, {.record_trace = true});
+  ASSERT_EQ(r.trace.size(), 50u);
+  EXPECT_EQ(r.trace.back().t, 50);
+  EXPECT_EQ(r.steps, 50);
+  const std::string csv = TraceToCsv(r.trace);
+  EXPECT_EQ(csv.rfind("t,x,y,s,d,psi,delta,action,reward\n", 0), 0u);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 51);
+}
+
+TEST(FastAtan2, MatchesLibmEverywhere) {
+  Rng rng(5);
+  double worst = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double scale = std::pow(10.0, rng.Uniform(-6, 6));
+    const double y = rng.Uniform(-1, 1) * scale, x = rng.Uniform(-1, 1) * scale;
+    worst = std::max(worst, std::abs(FastAtan2(y, x) - std::atan2(y, x)));
+  }
+  EXPECT_LT(worst, 4e-15);
+  EXPECT_EQ(FastAtan2(0.0, 0.0), 0.0);
+  EXPECT_NEAR(FastAtan2(0.0, -1.0), std::numbers::pi, 1e-15);
+  EXPECT_NEAR(FastAtan2(1.0, 0.0), std::numbers::pi / 2, 1e-15);
+  EXPECT_NEAR(FastAtan2(-1.0, -1.0), -3 * std::numbers::pi / 4, 1e-15);
+}
+
+TEST(Angles, WrapToHalfOpenInterval) {
+  EXPECT_NEAR(WrapAngle(3 * std::numbers::pi), std::numbers::pi, 1e-12);
+  EXPECT_NEAR(WrapAngle(-std::numbers::pi), std::numbers::pi, 1e-12);
+  EXPECT_NEAR(WrapAngle(0.5), 0.5, 0);
+  EXPECT_NEAR(WrapAngle(-7.0), -7.0 + 2 * std::numbers::pi, 1e-12);
+}
+
+}  // namespace
+}  // namespace ra::sim
