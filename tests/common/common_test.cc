@@ -81,3 +81,41 @@ TEST(ParallelFor, EverySlotWrittenOnceForAnyThreadCount) {
 
 }  // namespace
 }  // namespace ra
+
+#include "common/stats.h"
+
+namespace ra {
+namespace {
+
+TEST(Stats, MeanMedianStdDev) {
+  const std::vector<double> xs = {1, 2, 3, 4, 10};
+  EXPECT_DOUBLE_EQ(Mean(xs), 4.0);
+  EXPECT_DOUBLE_EQ(Median(xs), 3.0);
+  EXPECT_NEAR(SampleStdDev(xs), std::sqrt(12.5), 1e-12);
+  const std::vector<double> even = {4, 1, 3, 2};
+  EXPECT_DOUBLE_EQ(Median(even), 2.5);
+}
+
+TEST(Stats, TQuantileMatchesTables) {
+  EXPECT_NEAR(TQuantile975(1), 12.7062, 1e-4);
+  EXPECT_NEAR(TQuantile975(10), 2.2281, 1e-4);
+  EXPECT_NEAR(TQuantile975(40), 2.0211, 2e-4);
+  EXPECT_NEAR(TQuantile975(99), 1.9842, 2e-4);
+  EXPECT_NEAR(TQuantile975(100000), 1.95996, 1e-4);
+}
+
+TEST(Stats, PairedTestSeparatesOnlyRealDifferences) {
+  const std::vector<double> a = {10, 12, 9, 11, 10, 13};
+  EXPECT_FALSE(PairedTest(a, a).separated);
+  std::vector<double> b = a;
+  for (double& x : b) x += 0.5;
+  EXPECT_TRUE(PairedTest(b, a).separated);  // constant shift: certain
+  const std::vector<double> noisy = {11, 11, 10, 10, 11, 12};
+  EXPECT_FALSE(PairedTest(noisy, a).separated);
+  const auto ci = MeanCI95(a);
+  EXPECT_LT(ci.lo, Mean(a));
+  EXPECT_GT(ci.hi, Mean(a));
+}
+
+}  // namespace
+}  // namespace ra

@@ -1,0 +1,34 @@
+// Small-sample statistics for reports: means with Student-t 95 % intervals and the
+// paired test used to say whether two candidates measured on the same seeds differ.
+#pragma once
+
+#include <span>
+#include <vector>
+
+namespace ra {
+
+struct Interval95 {
+  double lo = 0;  // lower bound of the 95 % confidence interval
+  double hi = 0;  // upper bound
+};
+
+double Mean(std::span<const double> xs);
+double Median(std::span<const double> xs);
+double SampleStdDev(std::span<const double> xs);  // n−1 denominator; 0 for n < 2
+
+// Two-sided 97.5 % quantile of Student's t with `df` degrees of freedom.
+double TQuantile975(int df);
+
+// Student-t interval of the mean (degenerate [m, m] for n < 2 or zero spread).
+Interval95 MeanCI95(std::span<const double> xs);
+
+struct PairedComparison {
+  double mean_diff = 0;  // mean of a_i − b_i
+  Interval95 ci;         // 95 % t interval of the mean difference
+  bool separated = false;  // the interval excludes 0
+};
+
+// Paired t-test over shared seeds: a[i] and b[i] were measured on the same track.
+PairedComparison PairedTest(std::span<const double> a, std::span<const double> b);
+
+}  // namespace ra

@@ -1,0 +1,79 @@
+// Ranking reward candidates with MCTS on shared seeded tracks (SPEC §4): every candidate
+// drives the same N evaluation tracks with an MCTS planner that maximises that
+// candidate's reward; candidates are ordered by mean steps before leaving the lane
+// (ties by mean |d|), with paired tests over the shared seeds, reference rows (hold,
+// pure pursuit) and an optional adaptive mode that stops spending episodes on
+// candidates whose rank is already settled.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "common/error.h"
+#include "common/run_control.h"
+#include "mcts/mcts_config.h"
+#include "reward/reward_fn.h"
+#include "sim/env_config.h"
+#include "sim/evaluation.h"
+
+namespace ra::mcts {
+
+inline constexpr int kMaxTracks = 10000;     // cap on evaluation tracks per ranking
+inline constexpr int kMaxCandidates = 32;    // cap on candidates per ranking
+
+struct Candidate {
+  std::string name;                                // e.g. the spec's file stem
+  std::shared_ptr<const reward::RewardFn> reward;  // the compiled reward the planner uses
+};
+
+struct RankConfig {
+  sim::EnvConfig env;
+  MctsConfig mcts;
+  std::uint64_t seed0 = 0;   // first evaluation track seed
+  int tracks = 100;          // N evaluation tracks
+  int threads = 0;           // 0 = all cores; results are identical for any count
+  bool adaptive = false;     // successive elimination on paired differences
+  int adaptive_round = 10;   // episodes per candidate per adaptive round
+  bool references = true;    // also run hold and pure pursuit on the same tracks
+
+  Status Validate() const;
+};
+
+nlohmann::json ToJson(const RankConfig& config);
+Result<RankConfig> RankConfigFromJson(const nlohmann::json& j, const RankConfig& base = {});
+
+struct RankedRow {
+  sim::PolicyStats stats;
+  int rank = 0;                     // 1 = best
+  bool separated_from_next = false; // paired 95 % test vs. the next row over shared seeds
+  bool settled_early = false;       // adaptive mode stopped its episodes early
+};
+
+struct AdaptiveSummary {
+  bool enabled = false;
+  int episodes_run = 0;        // candidate episodes actually run
+  int episodes_planned = 0;    // candidates × tracks of the fixed-N plan
+  double confidence = 0.95;    // per-pair confidence of the elimination bounds
+};
+
+struct RankReport {
+  std::vector<RankedRow> ranking;              // best first
+  std::vector<sim::PolicyStats> references;    // hold, pure-pursuit
+  AdaptiveSummary adaptive;
+  RankConfig config;
+  double wall_s = 0;                           // whole ranking, s
+  std::int64_t sim_steps = 0;                  // all simulator steps, references included
+};
+
+// Fails with kInvalidArgument for a bad config or no candidates, kCancelled on cancel.
+Result<RankReport> Rank(const std::vector<Candidate>& candidates, const RankConfig& config,
+                        const RunControl& control = {});
+
+// {"ranking":[...], "references":[...], "adaptive":{...}, "config":{...}, ...}
+nlohmann::json ToJson(const RankReport& report, bool detail = false);
+
+}  // namespace ra::mcts
