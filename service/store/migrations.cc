@@ -1,0 +1,125 @@
+#include "service/store/migrations.h"
+
+#include <array>
+#include <string>
+
+#include "service/store/time_util.h"
+
+namespace ra::service {
+namespace {
+
+constexpr std::array<Migration, 2> kMigrations = {{
+    {1, "rewards, jobs, job_rewards, artifacts",
+     R"sql(
+CREATE TABLE rewards (
+  seq         INTEGER PRIMARY KEY,
+  id          TEXT NOT NULL UNIQUE,
+  name        TEXT NOT NULL UNIQUE,
+  source      TEXT NOT NULL,
+  params      TEXT NOT NULL,
+  spec        TEXT NOT NULL,
+  created_at  TEXT NOT NULL
+);
+CREATE TABLE jobs (
+  seq              INTEGER PRIMARY KEY,
+  id               TEXT NOT NULL UNIQUE,
+  kind             TEXT NOT NULL,
+  state            TEXT NOT NULL CHECK (state IN ('queued','running','succeeded','failed','cancelled')),
+  progress         REAL NOT NULL DEFAULT 0,
+  eta_s            REAL,
+  config           TEXT NOT NULL,
+  config_hash      TEXT NOT NULL,
+  result           TEXT,
+  error            TEXT,
+  attempts         INTEGER NOT NULL DEFAULT 0,
+  cancel_requested INTEGER NOT NULL DEFAULT 0,
+  created_at       TEXT NOT NULL,
+  started_at       TEXT,
+  finished_at      TEXT,
+  updated_at       TEXT NOT NULL
+);
+CREATE INDEX jobs_state_seq ON jobs (state, seq);
+CREATE INDEX jobs_kind_seq ON jobs (kind, seq);
+CREATE INDEX jobs_hash ON jobs (config_hash);
+CREATE TABLE job_rewards (
+  job_id     TEXT NOT NULL REFERENCES jobs (id),
+  reward_id  TEXT NOT NULL,
+  PRIMARY KEY (job_id, reward_id)
+);
+CREATE INDEX job_rewards_reward ON job_rewards (reward_id);
+CREATE TABLE artifacts (
+  seq           INTEGER PRIMARY KEY,
+  id            TEXT NOT NULL UNIQUE,
+  job_id        TEXT NOT NULL REFERENCES jobs (id),
+  name          TEXT NOT NULL,
+  kind          TEXT NOT NULL,
+  content_type  TEXT NOT NULL,
+  size          INTEGER NOT NULL,
+  data          BLOB NOT NULL,
+  created_at    TEXT NOT NULL,
+  UNIQUE (job_id, name)
+);
+)sql"},
+    {2, "service metadata (key/value)",
+     R"sql(
+CREATE TABLE meta (
+  key    TEXT PRIMARY KEY,
+  value  TEXT NOT NULL
+);
+)sql"},
+}};
+
+Result<int> CurrentVersion(sqlite::Connection& conn) {
+  if (auto s = conn.Exec("CREATE TABLE IF NOT EXISTS schema_migrations ("
+                         " version INTEGER PRIMARY KEY,"
+                         " description TEXT NOT NULL,"
+                         " applied_at TEXT NOT NULL)");
+      !s) {
+    return std::unexpected(s.error());
+  }
+  auto stmt = conn.Prepare("SELECT COALESCE(MAX(version), 0) FROM schema_migrations");
+  if (!stmt) return std::unexpected(stmt.error());
+  auto row = (*stmt)->Step();
+  if (!row) return std::unexpected(row.error());
+  const int version = static_cast<int>((*stmt)->Int(0));
+  (*stmt)->Reset();
+  return version;
+}
+
+}  // namespace
+
+std::span<const Migration> Migrations() { return kMigrations; }
+int LatestSchemaVersion() { return kMigrations.back().version; }
+
+Result<int> ApplyMigrations(sqlite::Connection& conn) {
+  auto current = CurrentVersion(conn);
+  if (!current) return current;
+  if (*current > LatestSchemaVersion()) {
+    return MakeError(ErrorKind::kIo, "store_too_new",
+                     "the store has schema version " + std::to_string(*current) +
+                         " but this build knows only up to " +
+                         std::to_string(LatestSchemaVersion()) + "; use a newer rewardaudit");
+  }
+  for (const Migration& m : kMigrations) {
+    if (m.version <= *current) continue;
+    sqlite::Transaction tx(conn);
+    if (auto s = tx.Begin(); !s) return std::unexpected(s.error());
+    // Another process may have migrated while we waited for the write lock.
+    auto again = CurrentVersion(conn);
+    if (!again) return again;
+    if (*again >= m.version) continue;
+    if (auto s = conn.Exec(m.sql); !s) {
+      return MakeError(ErrorKind::kIo, "migration_failed",
+                       "migration " + std::to_string(m.version) + " failed: " + s.error().message);
+    }
+    auto ins = conn.Prepare(
+        "INSERT INTO schema_migrations (version, description, applied_at) VALUES (?, ?, ?)");
+    if (!ins) return std::unexpected(ins.error());
+    (*ins)->Bind(1, std::int64_t{m.version}).Bind(2, m.description).Bind(3, NowRfc3339());
+    if (auto s = (*ins)->Run(); !s) return std::unexpected(s.error());
+    if (auto s = tx.Commit(); !s) return std::unexpected(s.error());
+  }
+  return LatestSchemaVersion();
+}
+
+}  // namespace ra::service

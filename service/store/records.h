@@ -1,0 +1,111 @@
+// Plain records the store keeps: reward specs, jobs and their artifacts. JSON payloads
+// (configs, results, audits) travel as canonical JSON text so the store never parses them
+// and the HTTP layer can splice them into responses without re-serialising.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace ra::service {
+
+// queued → running → succeeded | failed | cancelled (running → queued on restart).
+enum class JobState { kQueued, kRunning, kSucceeded, kFailed, kCancelled };
+
+std::string_view JobStateName(JobState state);
+std::optional<JobState> ParseJobState(std::string_view name);
+inline bool IsFinal(JobState s) {
+  return s == JobState::kSucceeded || s == JobState::kFailed || s == JobState::kCancelled;
+}
+
+struct RewardRecord {
+  std::int64_t seq = 0;     // insertion order (pagination key)
+  std::string id;           // "rwd_" + 16 hex digits
+  std::string name;         // unique
+  std::string source;       // the DSL text as submitted
+  std::string params_json;  // parameter overrides, JSON object text
+  std::string spec_json;    // compiled description + static audit, JSON object text
+  std::string created_at;   // RFC 3339 UTC
+};
+
+struct RewardInsert {
+  RewardRecord record;
+  bool created = false;  // false: the same name and source already existed
+};
+
+struct RewardPage {
+  std::vector<RewardRecord> rewards;  // oldest first
+  std::int64_t next_after_seq = 0;    // 0: no further page
+};
+
+struct JobRecord {
+  std::int64_t seq = 0;              // insertion order (pagination key)
+  std::string id;                    // "job_" + 16 hex digits
+  std::string kind;                  // rank | train | mpc | tune
+  JobState state = JobState::kQueued;
+  double progress = 0;               // 0..1
+  std::optional<double> eta_s;       // estimated seconds left while running
+  std::string created_at;            // RFC 3339 UTC
+  std::string started_at;            // empty until first claimed
+  std::string finished_at;           // empty until final
+  std::string config_json;           // the normalised config, JSON object text
+  std::string config_hash;           // hash of the canonical config (cache key)
+  std::string result_json;           // empty unless succeeded
+  std::string error_json;            // empty unless failed / cancelled
+  int attempts = 0;                  // times claimed by a worker
+  bool cancel_requested = false;     // a cancel arrived while running
+};
+
+struct NewJob {
+  std::string id;
+  std::string kind;
+  std::string config_json;
+  std::string config_hash;
+  std::vector<std::string> reward_ids;  // stored specs the job uses (blocks their DELETE)
+};
+
+struct ArtifactRecord {
+  std::string id;            // "art_" + 16 hex digits
+  std::string job_id;
+  std::string name;          // file-like name, unique per job ("ranking.csv")
+  std::string kind;          // model | trajectory | tree | report
+  std::string content_type;  // MIME type served with it
+  std::int64_t size = 0;     // bytes
+  std::string created_at;
+  std::string data;          // contents; empty when listed without data
+};
+
+struct JobFilter {
+  std::optional<JobState> state;
+  std::string kind;             // empty: any
+  int limit = 50;
+  std::int64_t before_seq = 0;  // 0: from the newest
+};
+
+struct JobPage {
+  std::vector<JobRecord> jobs;       // newest first
+  std::int64_t next_before_seq = 0;  // 0: no further page
+};
+
+// What a worker writes when a job ends: state, result or error, artifacts, together.
+struct JobOutcome {
+  JobState state = JobState::kSucceeded;
+  std::string result_json;
+  std::string error_json;
+  std::vector<ArtifactRecord> artifacts;  // ids and created_at filled by the store
+};
+
+enum class CancelOutcome {
+  kCancelled,  // it was queued: now cancelled
+  kRequested,  // it is running: flagged; the worker stops it
+};
+
+struct JobCount {
+  std::string kind;
+  JobState state;
+  std::int64_t count = 0;
+};
+
+}  // namespace ra::service

@@ -1,0 +1,532 @@
+// Store on a local SQLite file (WAL mode). Writes go through one writer connection,
+// each in a BEGIN IMMEDIATE transaction (or a single autocommit statement, which SQLite
+// makes atomic on its own); reads use pooled connections that WAL lets run alongside.
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <limits>
+#include <string>
+
+#include "service/store/connection_pool.h"
+#include "service/store/ids.h"
+#include "service/store/migrations.h"
+#include "service/store/store.h"
+#include "service/store/time_util.h"
+
+namespace ra::service {
+namespace {
+
+using sqlite::Connection;
+using sqlite::ConnectionPool;
+using sqlite::Statement;
+using sqlite::Transaction;
+
+constexpr const char* kJobColumns =
+    "seq, id, kind, state, progress, eta_s, created_at, started_at, finished_at, config, "
+    "config_hash, result, error, attempts, cancel_requested";
+constexpr const char* kRewardColumns = "seq, id, name, source, params, spec, created_at";
+constexpr const char* kArtifactColumns = "id, job_id, name, kind, content_type, size, created_at";
+
+JobRecord ReadJob(const Statement& s) {
+  JobRecord j;
+  j.seq = s.Int(0);
+  j.id = s.Text(1);
+  j.kind = s.Text(2);
+  j.state = ParseJobState(s.Text(3)).value_or(JobState::kFailed);
+  j.progress = s.Double(4);
+  j.eta_s = s.OptionalDouble(5);
+  j.created_at = s.Text(6);
+  j.started_at = s.Text(7);
+  j.finished_at = s.Text(8);
+  j.config_json = s.Text(9);
+  j.config_hash = s.Text(10);
+  j.result_json = s.Text(11);
+  j.error_json = s.Text(12);
+  j.attempts = static_cast<int>(s.Int(13));
+  j.cancel_requested = s.Int(14) != 0;
+  return j;
+}
+
+RewardRecord ReadReward(const Statement& s) {
+  return RewardRecord{s.Int(0), s.Text(1), s.Text(2), s.Text(3), s.Text(4), s.Text(5), s.Text(6)};
+}
+
+ArtifactRecord ReadArtifact(const Statement& s) {
+  ArtifactRecord a;
+  a.id = s.Text(0);
+  a.job_id = s.Text(1);
+  a.name = s.Text(2);
+  a.kind = s.Text(3);
+  a.content_type = s.Text(4);
+  a.size = s.Int(5);
+  a.created_at = s.Text(6);
+  return a;
+}
+
+std::unexpected<Error> NotFound(std::string_view what, std::string_view id) {
+  return MakeError(ErrorKind::kNotFound, "not_found",
+                   std::string(what) + " '" + std::string(id) + "' does not exist");
+}
+
+#define RA_TRY_STMT(var, conn, sql)            \
+  auto var##_r = (conn).Prepare(sql);          \
+  if (!var##_r) return std::unexpected(var##_r.error()); \
+  Statement& var = **var##_r
+
+#define RA_TRY(expr)                                   \
+  do {                                                 \
+    if (auto _s = (expr); !_s) return std::unexpected(_s.error()); \
+  } while (0)
+
+class SqliteStore final : public Store {
+ public:
+  SqliteStore(std::unique_ptr<ConnectionPool> pool, int version)
+      : pool_(std::move(pool)), version_(version) {}
+
+  std::string Backend() const override { return "sqlite"; }
+  int SchemaVersion() const override { return version_; }
+
+  Status Ping() override {
+    auto c = pool_->Reader();
+    RA_TRY_STMT(s, *c, "SELECT 1");
+    RA_TRY(s.Step());
+    s.Reset();
+    return {};
+  }
+
+  Result<RewardInsert> InsertReward(const RewardRecord& reward) override {
+    auto c = pool_->Writer();
+    Transaction tx(*c);
+    RA_TRY(tx.Begin());
+    {
+      RA_TRY_STMT(q, *c, std::string("SELECT ") + kRewardColumns + " FROM rewards WHERE name = ?");
+      q.Bind(1, reward.name);
+      auto row = q.Step();
+      if (!row) return std::unexpected(row.error());
+      if (*row) {
+        RewardRecord existing = ReadReward(q);
+        q.Reset();
+        if (existing.source == reward.source && existing.params_json == reward.params_json) {
+          return RewardInsert{std::move(existing), false};
+        }
+        return MakeError(ErrorKind::kConflict, "name_taken",
+                         "a reward named '" + reward.name +
+                             "' already exists with a different source or params (id " +
+                             existing.id + ")");
+      }
+    }
+    RewardRecord rec = reward;
+    if (rec.id.empty()) rec.id = NewId("rwd");
+    rec.created_at = NowRfc3339();
+    RA_TRY_STMT(ins, *c,
+                "INSERT INTO rewards (id, name, source, params, spec, created_at) "
+                "VALUES (?, ?, ?, ?, ?, ?)");
+    ins.Bind(1, rec.id).Bind(2, rec.name).Bind(3, rec.source).Bind(4, rec.params_json);
+    ins.Bind(5, rec.spec_json).Bind(6, rec.created_at);
+    RA_TRY(ins.Run());
+    rec.seq = sqlite3_last_insert_rowid(c->handle());
+    RA_TRY(tx.Commit());
+    return RewardInsert{std::move(rec), true};
+  }
+
+  Result<RewardRecord> GetReward(std::string_view id) override {
+    auto c = pool_->Reader();
+    RA_TRY_STMT(q, *c, std::string("SELECT ") + kRewardColumns + " FROM rewards WHERE id = ?");
+    q.Bind(1, id);
+    auto row = q.Step();
+    if (!row) return std::unexpected(row.error());
+    if (!*row) return NotFound("reward", id);
+    RewardRecord r = ReadReward(q);
+    q.Reset();
+    return r;
+  }
+
+  Result<RewardPage> ListRewards(int limit, std::int64_t after_seq) override {
+    auto c = pool_->Reader();
+    RA_TRY_STMT(q, *c, std::string("SELECT ") + kRewardColumns +
+                           " FROM rewards WHERE seq > ? ORDER BY seq ASC LIMIT ?");
+    q.Bind(1, after_seq).Bind(2, std::int64_t{limit} + 1);
+    RewardPage page;
+    for (;;) {
+      auto row = q.Step();
+      if (!row) return std::unexpected(row.error());
+      if (!*row) break;
+      page.rewards.push_back(ReadReward(q));
+    }
+    if (static_cast<int>(page.rewards.size()) > limit) {
+      page.rewards.pop_back();
+      page.next_after_seq = page.rewards.back().seq;
+    }
+    return page;
+  }
+
+  Status DeleteReward(std::string_view id) override {
+    auto c = pool_->Writer();
+    Transaction tx(*c);
+    RA_TRY(tx.Begin());
+    {
+      RA_TRY_STMT(q, *c,
+                  "SELECT j.id FROM job_rewards jr JOIN jobs j ON j.id = jr.job_id "
+                  "WHERE jr.reward_id = ? AND j.state IN ('queued', 'running') LIMIT 1");
+      q.Bind(1, id);
+      auto row = q.Step();
+      if (!row) return std::unexpected(row.error());
+      if (*row) {
+        const std::string job = q.Text(0);
+        q.Reset();
+        return MakeError(ErrorKind::kConflict, "reward_in_use",
+                         "reward '" + std::string(id) + "' is used by active job " + job);
+      }
+    }
+    RA_TRY_STMT(del, *c, "DELETE FROM rewards WHERE id = ?");
+    del.Bind(1, id);
+    RA_TRY(del.Run());
+    if (del.Changes() == 0) return NotFound("reward", id);
+    RA_TRY(tx.Commit());
+    return {};
+  }
+
+  Result<JobRecord> InsertJob(const NewJob& job, int max_queued) override {
+    auto c = pool_->Writer();
+    Transaction tx(*c);
+    RA_TRY(tx.Begin());
+    {
+      RA_TRY_STMT(count, *c, "SELECT COUNT(*) FROM jobs WHERE state = 'queued'");
+      auto row = count.Step();
+      if (!row) return std::unexpected(row.error());
+      const std::int64_t queued = count.Int(0);
+      count.Reset();
+      if (queued >= max_queued) {
+        return MakeError(ErrorKind::kUnavailable, "queue_full",
+                         "the job queue is full (" + std::to_string(queued) +
+                             " queued); retry later");
+      }
+    }
+    const std::string now = NowRfc3339();
+    {
+      RA_TRY_STMT(ins, *c,
+                  "INSERT INTO jobs (id, kind, state, config, config_hash, created_at, updated_at) "
+                  "VALUES (?, ?, 'queued', ?, ?, ?, ?)");
+      ins.Bind(1, job.id).Bind(2, job.kind).Bind(3, job.config_json).Bind(4, job.config_hash);
+      ins.Bind(5, now).Bind(6, now);
+      RA_TRY(ins.Run());
+    }
+    for (const std::string& rid : job.reward_ids) {
+      RA_TRY_STMT(link, *c,
+                  "INSERT INTO job_rewards (job_id, reward_id) VALUES (?, ?) "
+                  "ON CONFLICT (job_id, reward_id) DO NOTHING");
+      link.Bind(1, job.id).Bind(2, rid);
+      RA_TRY(link.Run());
+    }
+    auto rec = SelectJob(*c, job.id);
+    if (!rec) return rec;
+    RA_TRY(tx.Commit());
+    return rec;
+  }
+
+  Result<std::optional<JobRecord>> FindSucceeded(std::string_view kind, std::string_view hash,
+                                                 std::string_view config_json) override {
+    auto c = pool_->Reader();
+    RA_TRY_STMT(q, *c, std::string("SELECT ") + kJobColumns +
+                           " FROM jobs WHERE config_hash = ? AND kind = ? AND state = 'succeeded'"
+                           " ORDER BY seq DESC");
+    q.Bind(1, hash).Bind(2, kind);
+    for (;;) {
+      auto row = q.Step();
+      if (!row) return std::unexpected(row.error());
+      if (!*row) return std::optional<JobRecord>();
+      JobRecord j = ReadJob(q);
+      if (j.config_json == config_json) {
+        q.Reset();
+        return std::optional<JobRecord>(std::move(j));
+      }
+    }
+  }
+
+  Result<JobRecord> GetJob(std::string_view id) override {
+    auto c = pool_->Reader();
+    return SelectJob(*c, id);
+  }
+
+  Result<JobPage> ListJobs(const JobFilter& f) override {
+    std::string sql = std::string("SELECT ") + kJobColumns + " FROM jobs WHERE seq < ?";
+    if (f.state) sql += " AND state = ?";
+    if (!f.kind.empty()) sql += " AND kind = ?";
+    sql += " ORDER BY seq DESC LIMIT ?";
+    auto c = pool_->Reader();
+    RA_TRY_STMT(q, *c, sql);
+    int i = 1;
+    q.Bind(i++, f.before_seq > 0 ? f.before_seq : std::numeric_limits<std::int64_t>::max());
+    if (f.state) q.Bind(i++, JobStateName(*f.state));
+    if (!f.kind.empty()) q.Bind(i++, f.kind);
+    q.Bind(i++, std::int64_t{f.limit} + 1);
+    JobPage page;
+    for (;;) {
+      auto row = q.Step();
+      if (!row) return std::unexpected(row.error());
+      if (!*row) break;
+      page.jobs.push_back(ReadJob(q));
+    }
+    if (static_cast<int>(page.jobs.size()) > f.limit) {
+      page.jobs.pop_back();
+      page.next_before_seq = page.jobs.back().seq;
+    }
+    return page;
+  }
+
+  Result<std::optional<JobRecord>> ClaimNextJob() override {
+    auto c = pool_->Writer();
+    const std::string now = NowRfc3339();
+    // One statement: the sub-select and the update cannot interleave with another claim.
+    RA_TRY_STMT(q, *c,
+                std::string("UPDATE jobs SET state = 'running', started_at = ?, updated_at = ?, "
+                            "attempts = attempts + 1, progress = 0, eta_s = NULL "
+                            "WHERE seq = (SELECT seq FROM jobs WHERE state = 'queued' "
+                            "ORDER BY seq ASC LIMIT 1) AND state = 'queued' RETURNING ") +
+                    kJobColumns);
+    q.Bind(1, now).Bind(2, now);
+    auto row = q.Step();
+    if (!row) return std::unexpected(row.error());
+    if (!*row) return std::optional<JobRecord>();
+    JobRecord j = ReadJob(q);
+    RA_TRY(q.Run());  // finish the statement so the write commits
+    return std::optional<JobRecord>(std::move(j));
+  }
+
+  Result<bool> UpdateProgress(std::string_view id, double progress,
+                              std::optional<double> eta_s) override {
+    auto c = pool_->Writer();
+    RA_TRY_STMT(q, *c,
+                "UPDATE jobs SET progress = ?, eta_s = ?, updated_at = ? "
+                "WHERE id = ? AND state = 'running' RETURNING cancel_requested");
+    q.Bind(1, std::clamp(progress, 0.0, 1.0)).BindOptional(2, eta_s).Bind(3, NowRfc3339()).Bind(4, id);
+    auto row = q.Step();
+    if (!row) return std::unexpected(row.error());
+    const bool cancel = *row && q.Int(0) != 0;
+    if (*row) RA_TRY(q.Run());
+    return cancel;
+  }
+
+  Status FinishJob(std::string_view id, const JobOutcome& out) override {
+    auto c = pool_->Writer();
+    Transaction tx(*c);
+    RA_TRY(tx.Begin());
+    const std::string now = NowRfc3339();
+    {
+      RA_TRY_STMT(u, *c,
+                  "UPDATE jobs SET state = ?, result = ?, error = ?, eta_s = NULL, "
+                  "progress = CASE WHEN ? = 'succeeded' THEN 1 ELSE progress END, "
+                  "finished_at = ?, updated_at = ? WHERE id = ? AND state = 'running'");
+      u.Bind(1, JobStateName(out.state)).BindTextOrNull(2, out.result_json);
+      u.BindTextOrNull(3, out.error_json).Bind(4, JobStateName(out.state));
+      u.Bind(5, now).Bind(6, now).Bind(7, id);
+      RA_TRY(u.Run());
+      if (u.Changes() == 0) {
+        return MakeError(ErrorKind::kConflict, "job_not_running",
+                         "job '" + std::string(id) + "' is not running");
+      }
+    }
+    for (const ArtifactRecord& a : out.artifacts) {
+      RA_TRY_STMT(ins, *c,
+                  "INSERT INTO artifacts (id, job_id, name, kind, content_type, size, data, "
+                  "created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+      ins.Bind(1, a.id.empty() ? NewId("art") : a.id).Bind(2, id).Bind(3, a.name);
+      ins.Bind(4, a.kind).Bind(5, a.content_type);
+      ins.Bind(6, static_cast<std::int64_t>(a.data.size())).BindBlob(7, a.data).Bind(8, now);
+      RA_TRY(ins.Run());
+    }
+    RA_TRY(tx.Commit());
+    return {};
+  }
+
+  Status RequeueJob(std::string_view id) override {
+    auto c = pool_->Writer();
+    RA_TRY_STMT(u, *c,
+                "UPDATE jobs SET state = 'queued', progress = 0, eta_s = NULL, started_at = NULL, "
+                "updated_at = ? WHERE id = ? AND state = 'running'");
+    u.Bind(1, NowRfc3339()).Bind(2, id);
+    RA_TRY(u.Run());
+    return {};
+  }
+
+  Result<int> RecoverAbandoned() override {
+    auto c = pool_->Writer();
+    Transaction tx(*c);
+    RA_TRY(tx.Begin());
+    const std::string now = NowRfc3339();
+    {
+      RA_TRY_STMT(u, *c,
+                  "UPDATE jobs SET state = 'cancelled', eta_s = NULL, finished_at = ?, updated_at = ?, "
+                  "error = '{\"code\":\"cancelled\",\"message\":\"cancelled before a restart\"}' "
+                  "WHERE state = 'running' AND cancel_requested = 1");
+      u.Bind(1, now).Bind(2, now);
+      RA_TRY(u.Run());
+    }
+    RA_TRY_STMT(r, *c,
+                "UPDATE jobs SET state = 'queued', progress = 0, eta_s = NULL, started_at = NULL, "
+                "updated_at = ? WHERE state = 'running'");
+    r.Bind(1, now);
+    RA_TRY(r.Run());
+    const int n = r.Changes();
+    RA_TRY(tx.Commit());
+    return n;
+  }
+
+  Result<CancelOutcome> CancelJob(std::string_view id) override {
+    auto c = pool_->Writer();
+    Transaction tx(*c);
+    RA_TRY(tx.Begin());
+    auto job = SelectJob(*c, id);
+    if (!job) return std::unexpected(job.error());
+    const std::string now = NowRfc3339();
+    CancelOutcome outcome;
+    if (IsFinal(job->state)) {
+      return MakeError(ErrorKind::kConflict, "job_finished",
+                       "job '" + std::string(id) + "' already " +
+                           std::string(JobStateName(job->state)));
+    } else if (job->state == JobState::kQueued) {
+      RA_TRY_STMT(u, *c,
+                  "UPDATE jobs SET state = 'cancelled', finished_at = ?, updated_at = ?, "
+                  "error = '{\"code\":\"cancelled\",\"message\":\"cancelled while queued\"}' "
+                  "WHERE id = ? AND state = 'queued'");
+      u.Bind(1, now).Bind(2, now).Bind(3, id);
+      RA_TRY(u.Run());
+      outcome = CancelOutcome::kCancelled;
+    } else {
+      RA_TRY_STMT(u, *c, "UPDATE jobs SET cancel_requested = 1, updated_at = ? WHERE id = ?");
+      u.Bind(1, now).Bind(2, id);
+      RA_TRY(u.Run());
+      outcome = CancelOutcome::kRequested;
+    }
+    RA_TRY(tx.Commit());
+    return outcome;
+  }
+
+  Result<std::vector<JobCount>> CountJobs() override {
+    auto c = pool_->Reader();
+    RA_TRY_STMT(q, *c, "SELECT kind, state, COUNT(*) FROM jobs GROUP BY kind, state");
+    std::vector<JobCount> out;
+    for (;;) {
+      auto row = q.Step();
+      if (!row) return std::unexpected(row.error());
+      if (!*row) break;
+      auto state = ParseJobState(q.Text(1));
+      if (state) out.push_back({q.Text(0), *state, q.Int(2)});
+    }
+    return out;
+  }
+
+  Result<std::int64_t> CountQueued() override {
+    auto c = pool_->Reader();
+    RA_TRY_STMT(q, *c, "SELECT COUNT(*) FROM jobs WHERE state = 'queued'");
+    RA_TRY(q.Step());
+    const std::int64_t n = q.Int(0);
+    q.Reset();
+    return n;
+  }
+
+  Result<std::vector<ArtifactRecord>> ListArtifacts(std::string_view job_id) override {
+    auto c = pool_->Reader();
+    RA_TRY_STMT(q, *c, std::string("SELECT ") + kArtifactColumns +
+                           " FROM artifacts WHERE job_id = ? ORDER BY seq ASC");
+    q.Bind(1, job_id);
+    std::vector<ArtifactRecord> out;
+    for (;;) {
+      auto row = q.Step();
+      if (!row) return std::unexpected(row.error());
+      if (!*row) break;
+      out.push_back(ReadArtifact(q));
+    }
+    return out;
+  }
+
+  Result<ArtifactRecord> GetArtifact(std::string_view id) override {
+    auto c = pool_->Reader();
+    RA_TRY_STMT(q, *c, std::string("SELECT ") + kArtifactColumns +
+                           ", data FROM artifacts WHERE id = ?");
+    q.Bind(1, id);
+    auto row = q.Step();
+    if (!row) return std::unexpected(row.error());
+    if (!*row) return NotFound("artifact", id);
+    ArtifactRecord a = ReadArtifact(q);
+    a.data = q.Blob(7);
+    q.Reset();
+    return a;
+  }
+
+  Result<std::string> IntegrityCheck() override {
+    auto c = pool_->Reader();
+    RA_TRY_STMT(q, *c, "PRAGMA integrity_check");
+    std::string out;
+    for (;;) {
+      auto row = q.Step();
+      if (!row) return std::unexpected(row.error());
+      if (!*row) break;
+      if (!out.empty()) out += "; ";
+      out += q.Text(0);
+    }
+    return out;
+  }
+
+ private:
+  Result<JobRecord> SelectJob(Connection& c, std::string_view id) {
+    RA_TRY_STMT(q, c, std::string("SELECT ") + kJobColumns + " FROM jobs WHERE id = ?");
+    q.Bind(1, id);
+    auto row = q.Step();
+    if (!row) return std::unexpected(row.error());
+    if (!*row) return NotFound("job", id);
+    JobRecord j = ReadJob(q);
+    q.Reset();
+    return j;
+  }
+
+  std::unique_ptr<ConnectionPool> pool_;
+  int version_;
+};
+
+}  // namespace
+
+std::string_view JobStateName(JobState state) {
+  switch (state) {
+    case JobState::kQueued: return "queued";
+    case JobState::kRunning: return "running";
+    case JobState::kSucceeded: return "succeeded";
+    case JobState::kFailed: return "failed";
+    case JobState::kCancelled: return "cancelled";
+  }
+  return "failed";
+}
+
+std::optional<JobState> ParseJobState(std::string_view name) {
+  for (JobState s : {JobState::kQueued, JobState::kRunning, JobState::kSucceeded,
+                     JobState::kFailed, JobState::kCancelled}) {
+    if (JobStateName(s) == name) return s;
+  }
+  return std::nullopt;
+}
+
+Result<std::unique_ptr<Store>> OpenSqliteStore(const std::string& path, const SqliteOptions& options) {
+  if (path.empty() || path == ":memory:") {
+    return MakeError(ErrorKind::kInvalidArgument, "invalid_store_path",
+                     "the store needs a file path (not ':memory:')");
+  }
+  auto writer = Connection::Open(path, false, options.busy_timeout_ms);
+  if (!writer) return std::unexpected(writer.error());
+  // WAL: readers never block the writer; NORMAL sync is crash-safe in WAL mode (a
+  // power loss may drop the last commits, never corrupt the file).
+  RA_TRY((*writer)->Exec("PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL; "
+                         "PRAGMA foreign_keys = ON;"));
+  auto version = ApplyMigrations(**writer);
+  if (!version) return std::unexpected(version.error());
+  std::vector<std::unique_ptr<Connection>> readers;
+  for (int i = 0; i < std::max(1, options.read_connections); ++i) {
+    auto r = Connection::Open(path, false, options.busy_timeout_ms);
+    if (!r) return std::unexpected(r.error());
+    RA_TRY((*r)->Exec("PRAGMA query_only = 1;"));
+    readers.push_back(std::move(*r));
+  }
+  auto pool = std::make_unique<ConnectionPool>(std::move(*writer), std::move(readers));
+  return std::unique_ptr<Store>(new SqliteStore(std::move(pool), *version));
+}
+
+}  // namespace ra::service

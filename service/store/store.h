@@ -1,0 +1,76 @@
+// The store seam (SPEC §7): everything the service keeps, behind an interface so a
+// networked database can implement it later. Every mutating call is one transaction;
+// job claiming is one atomic statement, so several processes may share a store.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/error.h"
+#include "service/store/records.h"
+
+namespace ra::service {
+
+class Store {
+ public:
+  virtual ~Store() = default;
+
+  virtual std::string Backend() const = 0;  // "sqlite"
+  virtual int SchemaVersion() const = 0;
+  virtual Status Ping() = 0;                // a trivial read
+
+  // Rewards. Same name and source ⇒ the existing record (created = false); same name,
+  // different source or params ⇒ kConflict "name_taken".
+  virtual Result<RewardInsert> InsertReward(const RewardRecord& reward) = 0;
+  virtual Result<RewardRecord> GetReward(std::string_view id) = 0;
+  virtual Result<RewardPage> ListRewards(int limit, std::int64_t after_seq) = 0;
+  // kNotFound; kConflict "reward_in_use" while a queued or running job uses it.
+  virtual Status DeleteReward(std::string_view id) = 0;
+
+  // Jobs. Fails with kUnavailable "queue_full" when `max_queued` jobs are already queued.
+  virtual Result<JobRecord> InsertJob(const NewJob& job, int max_queued) = 0;
+  // The newest succeeded job of `kind` whose config text equals `config_json`.
+  virtual Result<std::optional<JobRecord>> FindSucceeded(std::string_view kind,
+                                                         std::string_view config_hash,
+                                                         std::string_view config_json) = 0;
+  virtual Result<JobRecord> GetJob(std::string_view id) = 0;
+  virtual Result<JobPage> ListJobs(const JobFilter& filter) = 0;
+  // Oldest queued job → running, in one statement; nullopt when none is queued.
+  virtual Result<std::optional<JobRecord>> ClaimNextJob() = 0;
+  // Progress of a running job; returns whether a cancel was requested meanwhile.
+  virtual Result<bool> UpdateProgress(std::string_view id, double progress,
+                                      std::optional<double> eta_s) = 0;
+  // running → final state with its result/error and artifacts, all or nothing.
+  virtual Status FinishJob(std::string_view id, const JobOutcome& outcome) = 0;
+  // running → queued (graceful shutdown); progress reset.
+  virtual Status RequeueJob(std::string_view id) = 0;
+  // Start-up recovery: every `running` job → queued (or cancelled when a cancel was
+  // requested). Returns how many were re-queued.
+  virtual Result<int> RecoverAbandoned() = 0;
+  // kNotFound; kConflict "job_finished" when already final.
+  virtual Result<CancelOutcome> CancelJob(std::string_view id) = 0;
+  virtual Result<std::vector<JobCount>> CountJobs() = 0;
+  virtual Result<std::int64_t> CountQueued() = 0;
+
+  // Artifacts (metadata only when listing).
+  virtual Result<std::vector<ArtifactRecord>> ListArtifacts(std::string_view job_id) = 0;
+  virtual Result<ArtifactRecord> GetArtifact(std::string_view id) = 0;
+
+  // "ok" or the problems found.
+  virtual Result<std::string> IntegrityCheck() = 0;
+};
+
+struct SqliteOptions {
+  int busy_timeout_ms = 5000;  // wait this long for another process's write lock
+  int read_connections = 4;    // pooled read-only connections (WAL lets them run alongside the writer)
+};
+
+// Opens (creating when missing) the SQLite file at `path`, enables WAL and applies the
+// schema migrations. ":memory:" is not supported (the pool needs a shared file).
+Result<std::unique_ptr<Store>> OpenSqliteStore(const std::string& path,
+                                               const SqliteOptions& options = {});
+
+}  // namespace ra::service

@@ -1,0 +1,2 @@
+file(GLOB RA_TEST_SERVICE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+ra_add_test(service_test SOURCES ${RA_TEST_SERVICE} DEPS ra_service PkgConfig::HTTPLIB SQLite::SQLite3)
