@@ -42,6 +42,11 @@ int PurePursuitPolicy::Act(const sim::LaneEnv& env) {
   return NearestSteeringAction(env.state().delta, WantedSteering(env), env.config());
 }
 
+std::vector<sim::NamedPolicy> StandardReferences() {
+  return {{"hold", [] { return std::make_unique<HoldPolicy>(); }},
+          {"pure-pursuit", [] { return std::make_unique<PurePursuitPolicy>(); }}};
+}
+
 Result<std::unique_ptr<sim::Policy>> MakeReferencePolicy(const std::string& name,
                                                           std::uint64_t seed) {
   if (name == "hold") return std::make_unique<HoldPolicy>();

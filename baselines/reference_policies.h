@@ -8,6 +8,7 @@
 
 #include "common/error.h"
 #include "common/rng.h"
+#include "sim/evaluation.h"
 #include "sim/policy.h"
 
 namespace ra::baselines {
@@ -49,6 +50,9 @@ class PurePursuitPolicy : public sim::Policy {
 // "hold", "pure-pursuit", "random" (random uses `seed`).
 Result<std::unique_ptr<sim::Policy>> MakeReferencePolicy(const std::string& name,
                                                           std::uint64_t seed = 0);
+
+// The reference rows of every ranking: hold (floor) and pure pursuit (ceiling).
+std::vector<sim::NamedPolicy> StandardReferences();
 
 // Chooses the action whose clamped steering is nearest `wanted` (hold on ties).
 int NearestSteeringAction(double delta, double wanted, const sim::EnvConfig& config);

@@ -47,6 +47,27 @@ double TQuantile975(int df) {
          (3 * z7 + 19 * z5 + 17 * z3 - 15 * z) / (384 * n * n * n);
 }
 
+double NormalUpperQuantile(double p) {
+  RA_CHECK(p > 0 && p <= 0.5);
+  // Bisection on the tail probability 0.5·erfc(z/√2): monotone, 80 halvings of [0, 40]
+  // reach double precision; speed is irrelevant here.
+  double lo = 0, hi = 40;
+  for (int i = 0; i < 80; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (0.5 * std::erfc(mid / std::sqrt(2.0)) > p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+double TUpperQuantile(double p, int df) {
+  RA_CHECK(df >= 1);
+  const double z = NormalUpperQuantile(p);
+  const double n = df;
+  const double z3 = z * z * z, z5 = z3 * z * z, z7 = z5 * z * z;
+  return z + (z3 + z) / (4 * n) + (5 * z5 + 16 * z3 + 3 * z) / (96 * n * n) +
+         (3 * z7 + 19 * z5 + 17 * z3 - 15 * z) / (384 * n * n * n);
+}
+
 Interval95 MeanCI95(std::span<const double> xs) {
   const double m = Mean(xs);
   if (xs.size() < 2) return {m, m};

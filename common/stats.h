@@ -19,6 +19,13 @@ double SampleStdDev(std::span<const double> xs);  // n−1 denominator; 0 for n 
 // Two-sided 97.5 % quantile of Student's t with `df` degrees of freedom.
 double TQuantile975(int df);
 
+// Upper-tail quantile of the standard normal: P(Z > z) = p, for p in (0, 0.5].
+double NormalUpperQuantile(double p);
+
+// Upper-tail quantile of Student's t (Cornish-Fisher expansion around the normal one;
+// within 1e-3 of exact for df >= 10, which is where the adaptive racing uses it).
+double TUpperQuantile(double p, int df);
+
 // Student-t interval of the mean (degenerate [m, m] for n < 2 or zero spread).
 Interval95 MeanCI95(std::span<const double> xs);
 

@@ -38,7 +38,7 @@ struct RankConfig {
   int threads = 0;           // 0 = all cores; results are identical for any count
   bool adaptive = false;     // successive elimination on paired differences
   int adaptive_round = 10;   // episodes per candidate per adaptive round
-  bool references = true;    // also run hold and pure pursuit on the same tracks
+  bool references = true;    // also run the given reference policies on the same tracks
 
   Status Validate() const;
 };
@@ -70,8 +70,12 @@ struct RankReport {
 };
 
 // Fails with kInvalidArgument for a bad config or no candidates, kCancelled on cancel.
+// `references` (e.g. baselines::StandardReferences(): hold and pure pursuit) run on the
+// same tracks when config.references is set; they are injected because the policies
+// live above this module.
 Result<RankReport> Rank(const std::vector<Candidate>& candidates, const RankConfig& config,
-                        const RunControl& control = {});
+                        const RunControl& control = {},
+                        const std::vector<sim::NamedPolicy>& references = {});
 
 // {"ranking":[...], "references":[...], "adaptive":{...}, "config":{...}, ...}
 nlohmann::json ToJson(const RankReport& report, bool detail = false);

@@ -47,6 +47,12 @@ nlohmann::json ToJson(const PolicyStats& stats, bool detail = false);
 // Makes a fresh policy for one episode (policies may hold per-episode state).
 using PolicyFactory = std::function<std::unique_ptr<Policy>()>;
 
+// A policy shown beside a ranking as a reference row (hold, pure pursuit, a DQN).
+struct NamedPolicy {
+  std::string name;
+  PolicyFactory factory;
+};
+
 struct EvaluationPlan {
   EnvConfig env;
   std::uint64_t seed0 = 0;  // first evaluation seed

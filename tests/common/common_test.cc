@@ -119,3 +119,17 @@ TEST(Stats, PairedTestSeparatesOnlyRealDifferences) {
 
 }  // namespace
 }  // namespace ra
+
+namespace ra {
+namespace {
+
+TEST(Stats, NormalAndTUpperQuantiles) {
+  EXPECT_NEAR(NormalUpperQuantile(0.025), 1.959964, 1e-6);
+  EXPECT_NEAR(NormalUpperQuantile(0.005), 2.575829, 1e-6);
+  EXPECT_NEAR(NormalUpperQuantile(0.5), 0.0, 1e-9);
+  EXPECT_NEAR(TUpperQuantile(0.025, 30), 2.0423, 1e-3);
+  EXPECT_NEAR(TUpperQuantile(0.005, 20), 2.8453, 5e-3);
+}
+
+}  // namespace
+}  // namespace ra

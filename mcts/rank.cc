@@ -1,0 +1,269 @@
+#include "mcts/rank.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <set>
+
+#include "common/parallel.h"
+#include "common/stats.h"
+#include "mcts/mcts_policy.h"
+
+namespace ra::mcts {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+// One candidate's episodes, filled in seed order (slot i = seed0 + i).
+struct CandidateRun {
+  std::vector<sim::EpisodeResult> episodes;
+  std::vector<double> wall;  // per episode, s
+  int done = 0;              // episodes [0, done) are filled
+  bool active = true;        // adaptive mode: still spending episodes
+};
+
+struct Job {
+  int candidate;
+  int episode;
+};
+
+class Ranker {
+ public:
+  Ranker(const std::vector<Candidate>& candidates, const RankConfig& config,
+         const RunControl& control, const std::vector<sim::NamedPolicy>& references)
+      : candidates_(candidates), config_(config), control_(control), references_(references) {
+    const int refs = config.references ? static_cast<int>(references.size()) : 0;
+    planned_ = (static_cast<int>(candidates.size()) + refs) * config.tracks;
+    runs_.resize(candidates.size());
+    for (CandidateRun& r : runs_) {
+      r.episodes.resize(static_cast<std::size_t>(config.tracks));
+      r.wall.resize(static_cast<std::size_t>(config.tracks));
+    }
+  }
+
+  Result<RankReport> Run();
+
+ private:
+  void RunJobs(const std::vector<Job>& jobs);
+  void RunAdaptive();
+  bool Settled(int k, double quantile) const;
+  std::vector<int> Order() const;
+  bool Better(int a, int b) const;
+  Result<std::vector<sim::PolicyStats>> References();
+  void Tick() {
+    control_.Progress(static_cast<double>(finished_.fetch_add(1) + 1) / planned_);
+  }
+
+  const std::vector<Candidate>& candidates_;
+  const RankConfig& config_;
+  const RunControl& control_;
+  const std::vector<sim::NamedPolicy>& references_;
+  std::vector<CandidateRun> runs_;
+  int planned_ = 0;
+  std::atomic<int> finished_{0};
+};
+
+void Ranker::RunJobs(const std::vector<Job>& jobs) {
+  ParallelFor(jobs.size(), config_.threads, [&](std::size_t j) {
+    if (control_.Cancelled()) return;
+    const Job job = jobs[j];
+    const Candidate& cand = candidates_[static_cast<std::size_t>(job.candidate)];
+    const auto start = Clock::now();
+    sim::LaneEnv env = sim::LaneEnv::ForSeed(config_.seed0 + static_cast<std::uint64_t>(job.episode),
+                                             config_.env, cand.reward);
+    MctsPolicy policy(config_.mcts);
+    sim::EpisodeResult r = sim::RunEpisode(env, policy);
+    r.sim_steps += policy.planning_steps();
+    CandidateRun& run = runs_[static_cast<std::size_t>(job.candidate)];
+    run.episodes[static_cast<std::size_t>(job.episode)] = std::move(r);
+    run.wall[static_cast<std::size_t>(job.episode)] = Seconds(start);
+    Tick();
+  });
+}
+
+// Mean over the seeds both candidates ran: a paired comparison, so seeds' difficulty
+// cancels out.
+std::vector<double> StepsPrefix(const CandidateRun& r, int n) {
+  std::vector<double> out(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) out[static_cast<std::size_t>(i)] = r.episodes[static_cast<std::size_t>(i)].steps;
+  return out;
+}
+
+bool Ranker::Better(int a, int b) const {
+  const CandidateRun& ra = runs_[static_cast<std::size_t>(a)];
+  const CandidateRun& rb = runs_[static_cast<std::size_t>(b)];
+  const int common = std::min(ra.done, rb.done);
+  double diff = 0, dd = 0;
+  for (int i = 0; i < common; ++i) {
+    diff += ra.episodes[static_cast<std::size_t>(i)].steps - rb.episodes[static_cast<std::size_t>(i)].steps;
+    dd += ra.episodes[static_cast<std::size_t>(i)].mean_abs_d - rb.episodes[static_cast<std::size_t>(i)].mean_abs_d;
+  }
+  if (diff != 0) return diff > 0;
+  if (dd != 0) return dd < 0;  // ties by mean |d|, smaller is better
+  return candidates_[static_cast<std::size_t>(a)].name < candidates_[static_cast<std::size_t>(b)].name;
+}
+
+std::vector<int> Ranker::Order() const {
+  // Copeland order on paired comparisons: with every candidate on the same seeds this is
+  // exactly "by mean steps, ties by mean |d|"; in adaptive mode it compares each pair on
+  // the seeds both ran.
+  const int k = static_cast<int>(candidates_.size());
+  std::vector<int> wins(static_cast<std::size_t>(k), 0);
+  for (int a = 0; a < k; ++a) {
+    for (int b = 0; b < k; ++b) {
+      if (a != b && Better(a, b)) ++wins[static_cast<std::size_t>(a)];
+    }
+  }
+  std::vector<int> order(static_cast<std::size_t>(k));
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    if (wins[static_cast<std::size_t>(a)] != wins[static_cast<std::size_t>(b)]) {
+      return wins[static_cast<std::size_t>(a)] > wins[static_cast<std::size_t>(b)];
+    }
+    return Better(a, b);
+  });
+  return order;
+}
+
+bool Ranker::Settled(int k, double quantile) const {
+  const CandidateRun& rk = runs_[static_cast<std::size_t>(k)];
+  for (std::size_t j = 0; j < runs_.size(); ++j) {
+    if (static_cast<int>(j) == k) continue;
+    const int common = std::min(rk.done, runs_[j].done);
+    if (common < 2 * config_.adaptive_round) return false;
+    const std::vector<double> a = StepsPrefix(rk, common), b = StepsPrefix(runs_[j], common);
+    std::vector<double> diff(a.size());
+    for (std::size_t i = 0; i < a.size(); ++i) diff[i] = a[i] - b[i];
+    const double mean = Mean(diff), sd = SampleStdDev(diff);
+    const double half = quantile * sd / std::sqrt(static_cast<double>(common));
+    // A zero-variance difference is settled only if it is not identically zero.
+    if (sd == 0 ? mean == 0 : std::abs(mean) <= half) return false;
+  }
+  return true;
+}
+
+void Ranker::RunAdaptive() {
+  const int k = static_cast<int>(candidates_.size());
+  const int rounds = (config_.tracks + config_.adaptive_round - 1) / config_.adaptive_round;
+  // Bonferroni over the pairs a candidate is compared with and the looks taken: the
+  // family-wise error of stopping a candidate early stays below 5 %.
+  const double alpha = 0.05 / (std::max(1, k - 1) * static_cast<double>(rounds));
+  for (int begin = 0; begin < config_.tracks; begin += config_.adaptive_round) {
+    const int end = std::min(config_.tracks, begin + config_.adaptive_round);
+    std::vector<Job> jobs;
+    for (int c = 0; c < k; ++c) {
+      if (!runs_[static_cast<std::size_t>(c)].active) continue;
+      for (int e = begin; e < end; ++e) jobs.push_back({c, e});
+    }
+    if (jobs.empty()) break;
+    RunJobs(jobs);
+    if (control_.Cancelled()) return;
+    for (CandidateRun& r : runs_) {
+      if (r.active) r.done = end;
+    }
+    if (end == config_.tracks) break;
+    const double df_quantile = TUpperQuantile(alpha / 2, std::max(1, end - 1));
+    std::vector<int> settle;
+    for (int c = 0; c < k; ++c) {
+      if (runs_[static_cast<std::size_t>(c)].active && Settled(c, df_quantile)) settle.push_back(c);
+    }
+    for (int c : settle) runs_[static_cast<std::size_t>(c)].active = false;
+  }
+}
+
+Result<std::vector<sim::PolicyStats>> Ranker::References() {
+  std::vector<sim::PolicyStats> out;
+  sim::EvaluationPlan plan{config_.env, config_.seed0, config_.tracks, config_.threads};
+  RunControl ticking;
+  ticking.cancel = control_.cancel;
+  ticking.on_progress = [this](double) { Tick(); };
+  for (const sim::NamedPolicy& ref : references_) {
+    const auto start = Clock::now();
+    auto episodes = sim::RunEpisodes(ref.factory, nullptr, plan, ticking);
+    if (!episodes) return std::unexpected(episodes.error());
+    out.push_back(sim::Summarize(ref.name, *episodes, Seconds(start)));
+  }
+  return out;
+}
+
+Result<RankReport> Ranker::Run() {
+  const auto start = Clock::now();
+  RankReport report;
+  report.config = config_;
+  if (config_.adaptive) {
+    RunAdaptive();
+  } else {
+    std::vector<Job> jobs;
+    for (int c = 0; c < static_cast<int>(candidates_.size()); ++c) {
+      for (int e = 0; e < config_.tracks; ++e) jobs.push_back({c, e});
+    }
+    RunJobs(jobs);
+    for (CandidateRun& r : runs_) r.done = config_.tracks;
+  }
+  if (control_.Cancelled()) return MakeError(ErrorKind::kCancelled, "cancelled", "ranking cancelled");
+
+  const std::vector<int> order = Order();
+  for (std::size_t pos = 0; pos < order.size(); ++pos) {
+    const int c = order[pos];
+    const CandidateRun& run = runs_[static_cast<std::size_t>(c)];
+    const std::vector<sim::EpisodeResult> ran(run.episodes.begin(), run.episodes.begin() + run.done);
+    const double wall = std::accumulate(run.wall.begin(), run.wall.begin() + run.done, 0.0);
+    RankedRow row;
+    row.stats = sim::Summarize(candidates_[static_cast<std::size_t>(c)].name, ran, wall);
+    row.rank = static_cast<int>(pos) + 1;
+    row.settled_early = run.done < config_.tracks;
+    if (pos + 1 < order.size()) {
+      const CandidateRun& next = runs_[static_cast<std::size_t>(order[pos + 1])];
+      const int common = std::min(run.done, next.done);
+      row.separated_from_next = PairedTest(StepsPrefix(run, common), StepsPrefix(next, common)).separated;
+    }
+    report.adaptive.episodes_run += run.done;
+    report.sim_steps += row.stats.sim_steps;
+    report.ranking.push_back(std::move(row));
+  }
+  report.adaptive.enabled = config_.adaptive;
+  report.adaptive.episodes_planned = static_cast<int>(candidates_.size()) * config_.tracks;
+  if (config_.references) {
+    auto refs = References();
+    if (!refs) return std::unexpected(refs.error());
+    report.references = std::move(*refs);
+    for (const auto& r : report.references) report.sim_steps += r.sim_steps;
+  }
+  report.wall_s = Seconds(start);
+  return report;
+}
+
+}  // namespace
+
+Result<RankReport> Rank(const std::vector<Candidate>& candidates, const RankConfig& config,
+                        const RunControl& control,
+                        const std::vector<sim::NamedPolicy>& references) {
+  if (auto v = config.Validate(); !v) return std::unexpected(v.error());
+  if (candidates.empty()) {
+    return MakeError(ErrorKind::kInvalidArgument, "no_candidates", "at least one candidate is needed");
+  }
+  if (static_cast<int>(candidates.size()) > kMaxCandidates) {
+    return MakeError(ErrorKind::kLimit, "too_many_candidates",
+                     "at most " + std::to_string(kMaxCandidates) + " candidates per ranking");
+  }
+  std::set<std::string> names;
+  for (const Candidate& c : candidates) {
+    if (c.name.empty() || c.reward == nullptr) {
+      return MakeError(ErrorKind::kInvalidArgument, "bad_candidate", "every candidate needs a name and a reward");
+    }
+    if (!names.insert(c.name).second) {
+      return MakeError(ErrorKind::kInvalidArgument, "duplicate_candidate",
+                       "candidate name '" + c.name + "' appears twice");
+    }
+  }
+  Ranker ranker(candidates, config, control, references);
+  return ranker.Run();
+}
+
+}  // namespace ra::mcts

@@ -1,0 +1,104 @@
+// RankConfig validation and the JSON forms of the ranking's config and report.
+#include <cmath>
+
+#include "common/json_reader.h"
+#include "mcts/rank.h"
+
+namespace ra::mcts {
+
+Status RankConfig::Validate() const {
+  if (auto s = env.Validate(); !s) return s;
+  if (auto s = mcts.Validate(); !s) return s;
+  if (tracks < 1 || tracks > kMaxTracks) {
+    return FieldError("tracks.count", "must be in [1, " + std::to_string(kMaxTracks) + "], got " +
+                                          std::to_string(tracks));
+  }
+  if (seed0 > (std::uint64_t{1} << 62)) {
+    return FieldError("tracks.seed", "must be below 2^62 (training seeds live above it)");
+  }
+  if (threads < 0 || threads > 256) return FieldError("threads", "must be in [0, 256]");
+  if (adaptive_round < 2 || adaptive_round > kMaxTracks) {
+    return FieldError("adaptive_round", "must be in [2, " + std::to_string(kMaxTracks) + "]");
+  }
+  return {};
+}
+
+nlohmann::json ToJson(const RankConfig& c) {
+  // `threads` is left out on purpose: results do not depend on it.
+  return {{"env", sim::ToJson(c.env)},
+          {"mcts", ToJson(c.mcts)},
+          {"tracks", {{"seed", c.seed0}, {"count", c.tracks}}},
+          {"adaptive", c.adaptive},
+          {"adaptive_round", c.adaptive_round},
+          {"references", c.references}};
+}
+
+Result<RankConfig> RankConfigFromJson(const nlohmann::json& j, const RankConfig& base) {
+  RankConfig c = base;
+  JsonReader r(j, "");
+  if (r.Has("env")) {
+    auto env = sim::EnvConfigFromJson(j.at("env"), c.env);
+    if (!env) return std::unexpected(env.error());
+    c.env = *env;
+  }
+  if (r.Has("mcts")) {
+    auto m = MctsConfigFromJson(j.at("mcts"), c.mcts);
+    if (!m) return std::unexpected(m.error());
+    c.mcts = *m;
+  }
+  if (r.Has("tracks")) {
+    JsonReader t(j.at("tracks"), "tracks");
+    Status s = t.Unsigned("seed", c.seed0);
+    if (s) s = t.Integer("count", c.tracks);
+    if (s) s = t.RejectUnknown();
+    if (!s) return std::unexpected(s.error());
+  }
+  Status s = r.Bool("adaptive", c.adaptive);
+  if (s) s = r.Integer("adaptive_round", c.adaptive_round);
+  if (s) s = r.Bool("references", c.references);
+  if (!s) return std::unexpected(s.error());
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      const std::string& key = it.key();
+      if (key != "env" && key != "mcts" && key != "tracks" && key != "adaptive" &&
+          key != "adaptive_round" && key != "references") {
+        return FieldError(key, "unknown key");
+      }
+    }
+  } else {
+    return FieldError("(root)", "must be an object");
+  }
+  if (auto v = c.Validate(); !v) return std::unexpected(v.error());
+  return c;
+}
+
+nlohmann::json ToJson(const RankReport& report, bool detail) {
+  nlohmann::json ranking = nlohmann::json::array();
+  for (const RankedRow& row : report.ranking) {
+    nlohmann::json j = sim::ToJson(row.stats, detail);
+    j["rank"] = row.rank;
+    j["separated_from_next"] = row.separated_from_next;
+    j["settled_early"] = row.settled_early;
+    ranking.push_back(std::move(j));
+  }
+  nlohmann::json references = nlohmann::json::array();
+  for (const sim::PolicyStats& s : report.references) {
+    nlohmann::json j = sim::ToJson(s, detail);
+    j["mean_return"] = nullptr;  // references are not scored by any candidate reward
+    references.push_back(std::move(j));
+  }
+  const AdaptiveSummary& a = report.adaptive;
+  return {{"ranking", ranking},
+          {"references", references},
+          {"adaptive",
+           {{"enabled", a.enabled},
+            {"episodes_run", a.episodes_run},
+            {"episodes_planned", a.episodes_planned},
+            {"episodes_saved", a.episodes_planned - a.episodes_run},
+            {"confidence", a.confidence}}},
+          {"config", ToJson(report.config)},
+          {"wall_s", report.wall_s},
+          {"sim_steps", report.sim_steps}};
+}
+
+}  // namespace ra::mcts

@@ -1,0 +1,84 @@
+#include "mcts/search_tree.h"
+
+#include "common/check.h"
+
+namespace ra::mcts {
+
+void SearchTree::Reset(const sim::EnvState& root_state) {
+  nodes_.clear();
+  Node root;
+  root.state = root_state;
+  nodes_.push_back(root);
+}
+
+int SearchTree::AddChild(int parent, int action, const sim::EnvState& state, double reward,
+                         bool terminal) {
+  Node child;
+  child.parent = parent;
+  child.action = action;
+  child.state = state;
+  child.reward = reward;
+  child.terminal = terminal;
+  nodes_.push_back(child);
+  const int index = size() - 1;
+  Node& p = node(parent);
+  RA_CHECK(p.children[static_cast<std::size_t>(action)] == kNoNode);
+  p.children[static_cast<std::size_t>(action)] = index;
+  p.expanded += 1;
+  return index;
+}
+
+bool SearchTree::Advance(int action) {
+  const int keep = root().children[static_cast<std::size_t>(action)];
+  if (keep == kNoNode) return false;
+  // Breadth-first copy of the kept subtree with indices remapped; parents precede
+  // children in the copy, so one pass fixes every link.
+  scratch_.clear();
+  std::vector<int> order{keep};
+  std::vector<int> remap(nodes_.size(), kNoNode);
+  for (std::size_t head = 0; head < order.size(); ++head) {
+    const int old_index = order[head];
+    remap[static_cast<std::size_t>(old_index)] = static_cast<int>(head);
+    for (int child : node(old_index).children) {
+      if (child != kNoNode) order.push_back(child);
+    }
+  }
+  scratch_.reserve(order.size());
+  for (int old_index : order) {
+    Node n = node(old_index);
+    n.parent = old_index == keep ? kNoNode : remap[static_cast<std::size_t>(n.parent)];
+    for (int& child : n.children) {
+      if (child != kNoNode) child = remap[static_cast<std::size_t>(child)];
+    }
+    scratch_.push_back(n);
+  }
+  scratch_.front().action = -1;
+  nodes_.swap(scratch_);
+  return true;
+}
+
+nlohmann::json SearchTree::ToJson() const {
+  nlohmann::json out = nlohmann::json::array();
+  for (int i = 0; i < size(); ++i) {
+    const Node& n = node(i);
+    out.push_back({{"id", i},
+                   {"parent", n.parent},
+                   {"action", n.action},
+                   {"visits", n.visits},
+                   {"mean_value", n.MeanValue()},
+                   {"reward", n.reward},
+                   {"terminal", n.terminal},
+                   {"state",
+                    {{"x", n.state.x},
+                     {"y", n.state.y},
+                     {"theta", n.state.theta},
+                     {"delta", n.state.delta},
+                     {"s", n.state.s},
+                     {"d", n.state.d},
+                     {"psi", n.state.psi},
+                     {"t", n.state.t}}}});
+  }
+  return out;
+}
+
+}  // namespace ra::mcts
