@@ -10,3 +10,4 @@ function(ra_add_bench name)
 endfunction()
 
 ra_add_bench(bench_sim SOURCES bench_sim.cc DEPS ra_sim ra_baselines)
+ra_add_bench(bench_mcts SOURCES bench_mcts.cc DEPS ra_mcts ra_reward)
