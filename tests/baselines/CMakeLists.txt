@@ -1,0 +1,6 @@
+file(GLOB RA_TEST_BASELINES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+set(RA_TEST_BASELINES_DEPS ra_baselines ra_solvers ra_sim ra_reward)
+if(TARGET ra_mcts)
+  list(APPEND RA_TEST_BASELINES_DEPS ra_mcts)
+endif()
+ra_add_test(baselines_test SOURCES ${RA_TEST_BASELINES} DEPS ${RA_TEST_BASELINES_DEPS})
