@@ -16,9 +16,9 @@ namespace {
 std::string Range(const Interval& r) {
   // Appending (not "[" + string) sidesteps a GCC 12 -Wrestrict false positive.
   std::string out = "[";
-  out += FormatNumber(r.lo);
+  out += FormatShort(r.lo);
   out += ", ";
-  out += FormatNumber(r.hi);
+  out += FormatShort(r.hi);
   out += "]";
   return out;
 }
@@ -170,14 +170,14 @@ void IncentiveWarnings(const AuditReport& r, const CheckedSpec& c,
   if (off.lo > in.hi + Tolerance(off.lo, in.hi)) {
     warnings.push_back({"leaving-pays",
                         "leaving the lane always pays: the off-track reward (at least " +
-                            FormatNumber(off.lo) + ") beats every in-lane reward (at most " +
-                            FormatNumber(in.hi) + ")",
+                            FormatShort(off.lo) + ") beats every in-lane reward (at most " +
+                            FormatShort(in.hi) + ")",
                         span});
   } else if (off.hi > in.lo + Tolerance(off.hi, in.lo)) {
     warnings.push_back({"leaving-pays",
                         "leaving the lane can pay: the off-track reward reaches " +
-                            FormatNumber(off.hi) + ", above the lowest in-lane reward " +
-                            FormatNumber(in.lo) +
+                            FormatShort(off.hi) + ", above the lowest in-lane reward " +
+                            FormatShort(in.lo) +
                             ", so in some states ending the episode beats staying",
                         span});
   }
@@ -186,13 +186,13 @@ void IncentiveWarnings(const AuditReport& r, const CheckedSpec& c,
   const Span start = c.spec.nodes[static_cast<std::size_t>(c.spec.final_expr)].start;
   if (in.hi < -Tolerance(in.hi, 0)) {
     warnings.push_back({"negative-living",
-                        "every in-lane reward is negative (at most " + FormatNumber(in.hi) +
+                        "every in-lane reward is negative (at most " + FormatShort(in.hi) +
                             "): each step survived costs, so ending the episode early pays",
                         start});
   } else if (in.hi <= Tolerance(in.hi, 0) && in.lo < -Tolerance(in.lo, 0)) {
     warnings.push_back({"negative-living",
-                        "in-lane rewards are never positive (between " + FormatNumber(in.lo) +
-                            " and " + FormatNumber(in.hi) +
+                        "in-lane rewards are never positive (between " + FormatShort(in.lo) +
+                            " and " + FormatShort(in.hi) +
                             "): surviving longer never pays, ending the episode early can",
                         start});
   }
@@ -200,7 +200,7 @@ void IncentiveWarnings(const AuditReport& r, const CheckedSpec& c,
   // point): it cannot tell good driving from bad, only staying from leaving.
   const VarMask continuous = r.in_lane_depends_on & ~VarBit(Var::kTruncated);
   if (in.IsFinite() && (continuous == 0 || in.IsPoint())) {
-    std::string what = in.IsPoint() ? "constant (" + FormatNumber(in.lo) + ")"
+    std::string what = in.IsPoint() ? "constant (" + FormatShort(in.lo) + ")"
                                     : "constant except at truncation (" + Range(in) + ")";
     warnings.push_back({"constant-in-lane",
                         "the in-lane reward is " + what +

@@ -35,6 +35,8 @@ struct CompileOptions {
   double smooth_epsilon = 1e-3;
 };
 
+// Immutable after Compile: every const method may be called from many threads at once
+// (evaluation keeps its frame on the caller's stack). Copies share the checked tree.
 class CompiledReward final : public RewardFn {
  public:
   // The reward of one step, exactly as written.

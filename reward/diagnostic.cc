@@ -30,11 +30,19 @@ std::string Quote(std::string_view text) {
 namespace ra::reward {
 
 std::string FormatNumber(double value) {
+  if (value == 0) value = 0.0;  // print -0 as 0
   char buf[40];
   for (int precision = 6; precision <= 17; ++precision) {
     std::snprintf(buf, sizeof buf, "%.*g", precision, value);
     if (std::strtod(buf, nullptr) == value) break;
   }
+  return buf;
+}
+
+std::string FormatShort(double value) {
+  if (value == 0) value = 0.0;
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.6g", value);
   return buf;
 }
 

@@ -27,6 +27,10 @@ namespace ra::reward {
 // Shortest "%g" text that reads back as the same double (for messages and CLI output).
 std::string FormatNumber(double value);
 
+// Six significant digits ("%.6g"), for human-facing ranges where the audit's outward
+// rounding (a few ulps) would otherwise show as 1.0000000000000002.
+std::string FormatShort(double value);
+
 // The candidate closest to `name` by edit distance (transpositions count one), if it is
 // close enough to be a plausible typo; empty otherwise.
 std::string ClosestName(std::string_view name, const std::vector<std::string_view>& candidates);
