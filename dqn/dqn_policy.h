@@ -1,0 +1,55 @@
+// Using a trained network: the inference call (observation -> Q-values and greedy action)
+// the CLI's `act` and the service's POST /v1/models/{id}/act use, the greedy sim::Policy,
+// and evaluation on the audit's tracks with the same metrics and code path as the MCTS
+// rows (sim::RunEpisodes + sim::Summarize), so DQN and MCTS rows share one table.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <span>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "common/error.h"
+#include "common/run_control.h"
+#include "dqn/mlp.h"
+#include "reward/reward_fn.h"
+#include "sim/evaluation.h"
+#include "sim/lane_env.h"
+#include "sim/policy.h"
+
+namespace ra::dqn {
+
+struct ActResult {
+  std::array<float, sim::kNumActions> q{};  // Q(s, a) per action index (0:+steer, 1:hold, 2:−steer)
+  int action = 0;                           // argmax (first on ties)
+};
+
+// The network must be kObsSize -> ... -> kNumActions (every loaded checkpoint is).
+ActResult Act(const Mlp& net, const sim::Observation& obs, ActWorkspace& ws);
+
+// Validated entry point for untrusted input: exactly kObsSize finite numbers.
+Result<ActResult> Act(const Mlp& net, std::span<const double> obs);
+
+nlohmann::json ToJson(const ActResult& result);
+
+// Greedy policy of a shared, immutable network; cheap to create per episode.
+class DqnPolicy : public sim::Policy {
+ public:
+  explicit DqnPolicy(std::shared_ptr<const Mlp> net);
+  int Act(const sim::LaneEnv& env) override;
+
+ private:
+  std::shared_ptr<const Mlp> net_;
+  ActWorkspace ws_;
+};
+
+// Greedy episodes on plan.seed0 … plan.seed0 + plan.tracks − 1, scored with `reward`
+// (may be null: returns are 0). The seeds must lie below 2⁶³, the training tracks' range
+// (seeds.h). wall_s of the row is the elapsed time of the evaluation.
+Result<sim::PolicyStats> Evaluate(std::shared_ptr<const Mlp> net, std::string name,
+                                  std::shared_ptr<const reward::RewardFn> reward,
+                                  const sim::EvaluationPlan& plan, const RunControl& control = {});
+
+}  // namespace ra::dqn
