@@ -1,0 +1,122 @@
+// `rewardaudit serve`: the HTTP/JSON service on a local SQLite store (SPEC §7).
+// Prints "listening on http://HOST:PORT" once it accepts connections (with --port 0 the
+// port is the one the OS picked), runs until SIGTERM or SIGINT, then shuts down
+// gracefully: running jobs finish within --shutdown-grace or go back to the queue.
+#include <pthread.h>
+#include <signal.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <string>
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "cli/command_registry.h"
+#include "service/service.h"
+
+namespace ra::cli {
+namespace {
+
+struct ServeArgs {
+  std::string db = "rewardaudit.db";
+  std::string host = "127.0.0.1";
+  int port = 8080;
+  int workers = 1;
+  std::string token;
+  int max_queue = 100;
+  std::size_t max_body = 1 << 20;
+  int job_threads = 0;
+  int http_threads = 64;
+  double shutdown_grace = 5;
+  std::string log_level = "info";
+};
+
+void SetUpLogging(const std::string& level) {
+  auto logger = spdlog::stderr_color_mt("rewardaudit");
+  spdlog::set_default_logger(logger);
+  // logfmt-style lines with a UTC RFC 3339 timestamp.
+  spdlog::set_pattern("ts=%Y-%m-%dT%H:%M:%S.%eZ level=%l %v", spdlog::pattern_time_type::utc);
+  spdlog::set_level(spdlog::level::from_str(level));
+  spdlog::flush_on(spdlog::level::warn);
+}
+
+int RunServe(const ServeArgs& a) {
+  SetUpLogging(a.log_level);
+  // Signals are taken by sigwait below; every thread started from here inherits the mask.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  service::ServiceConfig config;
+  config.db_path = a.db;
+  config.http.host = a.host;
+  config.http.port = a.port;
+  config.http.max_body_bytes = a.max_body;
+  config.http.threads = a.http_threads;
+  config.workers = a.workers;
+  config.job_threads = a.job_threads;
+  config.token = a.token;
+  if (config.token.empty()) {
+    if (const char* env = std::getenv("RA_TOKEN")) config.token = env;
+  }
+  config.max_queue = a.max_queue;
+  config.shutdown_grace_s = a.shutdown_grace;
+
+  auto svc = service::Service::Create(std::move(config));
+  if (!svc) {
+    std::fprintf(stderr, "error: %s\n", svc.error().message.c_str());
+    return kExitFailure;
+  }
+  auto port = (*svc)->Start();
+  if (!port) {
+    std::fprintf(stderr, "error: %s\n", port.error().message.c_str());
+    return kExitFailure;
+  }
+  std::printf("listening on http://%s:%d\n", a.host.c_str(), *port);
+  std::fflush(stdout);
+
+  int sig = 0;
+  sigwait(&signals, &sig);
+  spdlog::info("event=signal signal={}", sig == SIGTERM ? "SIGTERM" : "SIGINT");
+  (*svc)->Shutdown();
+  spdlog::default_logger()->flush();
+  return kExitOk;
+}
+
+CommandRegistrar reg("serve", [](CLI::App& app, CliContext& ctx) {
+  auto args = std::make_shared<ServeArgs>();
+  CLI::App* sub = app.add_subcommand("serve", "Run the HTTP/JSON service (jobs, store, OpenAPI contract)");
+  sub->add_option("--db", args->db, "SQLite store file (created when missing)")->capture_default_str();
+  sub->add_option("--host", args->host, "Address to bind (loopback unless told otherwise)")->capture_default_str();
+  sub->add_option("--port", args->port, "TCP port; 0 picks a free one and prints it")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  sub->add_option("--workers", args->workers, "Jobs run at once")->check(CLI::Range(1, 64))->capture_default_str();
+  sub->add_option("--token", args->token, "Bearer token required on mutating routes (default: env RA_TOKEN)");
+  sub->add_option("--max-queue", args->max_queue, "Queued jobs beyond which submissions get 429")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  sub->add_option("--max-body", args->max_body, "Largest request body, bytes (413 beyond)")
+      ->check(CLI::Range(std::size_t{1024}, std::size_t{64} << 20))
+      ->capture_default_str();
+  sub->add_option("--job-threads", args->job_threads, "Threads per job (0 = all cores)")
+      ->check(CLI::Range(0, 256))
+      ->capture_default_str();
+  sub->add_option("--http-threads", args->http_threads, "HTTP connection threads")
+      ->check(CLI::Range(4, 1024))
+      ->capture_default_str();
+  sub->add_option("--shutdown-grace", args->shutdown_grace, "Seconds running jobs may finish at shutdown")
+      ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
+  sub->add_option("--log-level", args->log_level, "trace | debug | info | warn | error | off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
+      ->capture_default_str();
+  sub->callback([args, &ctx] { ctx.exit_code = RunServe(*args); });
+});
+
+}  // namespace
+}  // namespace ra::cli

@@ -1,0 +1,727 @@
+// rewardaudit dashboard: plain JavaScript, no build step, no third-party code.
+//
+// Safety rule of this file: every string that comes from the server or the user is put
+// into the page with textContent / text nodes (the h() helper) or as an attribute value
+// set with setAttribute on attributes that cannot run code; innerHTML is never used.
+'use strict';
+
+(() => {
+  const TOKEN_KEY = 'rewardaudit.token';
+  const POLL_MS = 1000;          // normal polling interval
+  const HIDDEN_POLL_MS = 5000;   // while the tab is in the background
+  const MAX_BACKOFF_MS = 15000;  // longest wait between retries when the server is away
+  const VALIDATE_DEBOUNCE_MS = 300;
+  const FINAL_STATES = new Set(['succeeded', 'failed', 'cancelled']);
+  const STATE_ICON = { queued: '◷', running: '▶', succeeded: '✓', failed: '✗', cancelled: '⊘' };
+
+  const $ = (id) => document.getElementById(id);
+
+  // h('a', {href: '#/x', class: 'c'}, 'text', child, …): strings become text nodes.
+  function h(tag, attrs, ...children) {
+    const el = document.createElement(tag);
+    for (const [k, v] of Object.entries(attrs || {})) {
+      if (v === undefined || v === null || v === false) continue;
+      if (k === 'class') el.className = v;
+      else if (k.startsWith('on') && typeof v === 'function') el.addEventListener(k.slice(2), v);
+      else el.setAttribute(k, v === true ? '' : String(v));
+    }
+    for (const c of children.flat()) {
+      if (c === undefined || c === null || c === false) continue;
+      el.append(c instanceof Node ? c : document.createTextNode(String(c)));
+    }
+    return el;
+  }
+
+  function clear(el) {
+    while (el.firstChild) el.removeChild(el.firstChild);
+  }
+
+  function announce(text) {
+    const a = $('announce');
+    a.textContent = '';
+    window.setTimeout(() => { a.textContent = text; }, 30);
+  }
+
+  // ---------------------------------------------------------------- HTTP + token
+
+  class ApiError extends Error {
+    constructor(status, error) {
+      super((error && error.message) || `HTTP ${status}`);
+      this.status = status;
+      this.error = error || {};
+    }
+  }
+  class NetworkError extends Error {}
+
+  let tokenPrompt = null;  // one shared prompt when several 401s arrive together
+
+  function askToken(reason) {
+    if (tokenPrompt) return tokenPrompt;
+    const dialog = $('token-dialog');
+    const input = $('token-input');
+    tokenPrompt = new Promise((resolve) => {
+      const title = $('token-title');
+      title.textContent = reason ? `API token (${reason})` : 'API token';
+      input.value = '';
+      const done = () => {
+        dialog.removeEventListener('close', done);
+        const ok = dialog.returnValue === 'ok' && input.value.trim() !== '';
+        if (ok) sessionStorage.setItem(TOKEN_KEY, input.value.trim());
+        tokenPrompt = null;
+        updateTokenButton();
+        resolve(ok);
+      };
+      dialog.addEventListener('close', done);
+      dialog.returnValue = '';
+      dialog.showModal();
+      input.focus();
+    });
+    return tokenPrompt;
+  }
+
+  function updateTokenButton() {
+    $('token-button').textContent = sessionStorage.getItem(TOKEN_KEY) ? 'Change token' : 'Set token';
+  }
+
+  async function api(method, path, body) {
+    for (let attempt = 0; attempt < 3; attempt++) {
+      const headers = { Accept: 'application/json' };
+      if (body !== undefined) headers['Content-Type'] = 'application/json';
+      const token = sessionStorage.getItem(TOKEN_KEY);
+      if (token) headers.Authorization = `Bearer ${token}`;
+      let res;
+      try {
+        res = await fetch(path, {
+          method, headers, cache: 'no-store',
+          body: body === undefined ? undefined : JSON.stringify(body),
+        });
+      } catch (e) {
+        throw new NetworkError(String(e));
+      }
+      const text = await res.text().catch(() => '');
+      let data = null;
+      try { data = text ? JSON.parse(text) : null; } catch (e) { data = null; }
+      if (res.status === 401) {
+        if (token) sessionStorage.removeItem(TOKEN_KEY);
+        const again = await askToken(token ? 'the stored one was refused' : 'required for this action');
+        if (again) continue;
+      }
+      if (!res.ok) throw new ApiError(res.status, data && data.error);
+      return { status: res.status, data };
+    }
+    throw new ApiError(401, { code: 'unauthorized', message: 'no valid token' });
+  }
+
+  // Server away (network error, 502/503/504): keep retrying and say so.
+  function isOutage(e) {
+    return e instanceof NetworkError || (e instanceof ApiError && [502, 503, 504].includes(e.status));
+  }
+
+  function describeError(e) {
+    if (e instanceof NetworkError) return 'cannot reach the server';
+    const err = (e && e.error) || {};
+    let text = err.message || String(e.message || e);
+    if (err.field) text = `${err.field}: ${text}`;
+    return err.code ? `${text} (${err.code})` : text;
+  }
+
+  // ---------------------------------------------------------------- connection state
+
+  let failures = 0;
+  let pollTimer = 0;
+  let connected = null;
+
+  function setConnected(ok, retryMs) {
+    const el = $('conn');
+    if (ok) {
+      if (connected !== true) el.textContent = '● connected';
+      el.className = 'conn ok';
+      if (connected === false) announce('Connection to the server is back.');
+    } else {
+      el.textContent = `○ reconnecting… (next try in ${Math.round(retryMs / 1000)} s)`;
+      el.className = 'conn down';
+    }
+    connected = ok;
+  }
+
+  function nextDelay() {
+    if (failures > 0) return Math.min(MAX_BACKOFF_MS, POLL_MS * 2 ** (failures - 1));
+    return document.hidden ? HIDDEN_POLL_MS : POLL_MS;
+  }
+
+  async function poll() {
+    window.clearTimeout(pollTimer);
+    const route = currentRoute();
+    try {
+      await refresh(route);
+      failures = 0;
+      setConnected(true);
+    } catch (e) {
+      if (isOutage(e)) {
+        failures++;
+        setConnected(false, nextDelay());
+      } else {
+        failures = 0;
+        setConnected(true);
+        showViewError(route, e);
+      }
+    }
+    pollTimer = window.setTimeout(poll, nextDelay());
+  }
+
+  function pollNow() {
+    failures = Math.min(failures, 1);
+    poll();
+  }
+
+  // ---------------------------------------------------------------- formatting
+
+  function formatEta(s) {
+    if (s === null || s === undefined || !isFinite(s)) return '—';
+    s = Math.max(0, Math.round(s));
+    if (s < 60) return `${s} s`;
+    if (s < 3600) return `${Math.floor(s / 60)} min ${s % 60} s`;
+    return `${Math.floor(s / 3600)} h ${Math.floor((s % 3600) / 60)} min`;
+  }
+
+  function formatTime(iso) {
+    if (!iso) return '—';
+    const d = new Date(iso);
+    return isNaN(d.getTime()) ? String(iso) : d.toLocaleString();
+  }
+
+  function fixed(v, digits) {
+    return typeof v === 'number' && isFinite(v) ? v.toFixed(digits) : '—';
+  }
+
+  function stateBadge(state) {
+    return h('span', { class: `state state-${String(state).replace(/[^a-z]/g, '')}` },
+      `${STATE_ICON[state] || '?'} ${state}`);
+  }
+
+  function progressBar(progress, label) {
+    const pct = Math.max(0, Math.min(100, Math.round((Number(progress) || 0) * 100)));
+    const fill = h('div', { class: 'fill' });
+    fill.style.width = `${pct}%`;
+    return h('div', {
+      class: 'progress', role: 'progressbar', 'aria-valuemin': 0, 'aria-valuemax': 100,
+      'aria-valuenow': pct, 'aria-label': label || 'progress', 'data-progress': pct,
+    }, fill, h('span', { class: 'pct' }, `${pct} %`));
+  }
+
+  function updateProgressBar(bar, progress) {
+    const pct = Math.max(0, Math.min(100, Math.round((Number(progress) || 0) * 100)));
+    bar.setAttribute('aria-valuenow', pct);
+    bar.setAttribute('data-progress', pct);
+    bar.querySelector('.fill').style.width = `${pct}%`;
+    bar.querySelector('.pct').textContent = `${pct} %`;
+  }
+
+  // ---------------------------------------------------------------- routing
+
+  function currentRoute() {
+    const hash = window.location.hash || '#/';
+    let m = hash.match(/^#\/jobs\/([A-Za-z0-9_-]+)$/);
+    if (m) return { view: 'job', id: m[1] };
+    if (hash === '#/new') return { view: 'new' };
+    return { view: 'jobs' };
+  }
+
+  function showRoute() {
+    const route = currentRoute();
+    for (const v of ['jobs', 'new', 'job']) $(`view-${v}`).hidden = v !== route.view;
+    if (route.view === 'new') enterNewView();
+    if (route.view === 'job') enterJobView(route.id);
+    const heading = $(`view-${route.view}`).querySelector('h2');
+    if (heading && document.activeElement !== $('spec-name')) {
+      heading.setAttribute('tabindex', '-1');
+      heading.focus({ preventScroll: false });
+    }
+    pollNow();
+  }
+
+  function refresh(route) {
+    if (route.view === 'jobs') return refreshJobs();
+    if (route.view === 'job') return refreshJob(route.id);
+    return api('GET', '/healthz');  // keeps the connection indicator honest on the form
+  }
+
+  function showViewError(route, e) {
+    if (route.view === 'jobs') {
+      $('jobs-caption').textContent = `Could not load jobs: ${describeError(e)}`;
+    } else if (route.view === 'job') {
+      const s = $('job-summary');
+      clear(s);
+      s.append(h('p', { class: 'error-box', role: 'alert' }, describeError(e)));
+      clear($('job-body'));
+      jobView.renderedKey = '';
+    }
+  }
+
+  // ---------------------------------------------------------------- jobs list
+
+  let listLimit = 50;
+  const jobRows = new Map();  // job id → {tr, cells}
+
+  function jobsQuery() {
+    const q = new URLSearchParams({ limit: String(listLimit) });
+    if ($('filter-state').value) q.set('state', $('filter-state').value);
+    if ($('filter-kind').value) q.set('kind', $('filter-kind').value);
+    return `/v1/jobs?${q}`;
+  }
+
+  function makeJobRow(job) {
+    const link = h('a', { href: `#/jobs/${encodeURIComponent(job.id)}` }, job.id);
+    const cells = {
+      kind: h('td', {}), state: h('td', {}), progress: h('td', {}), eta: h('td', {}), created: h('td', {}),
+    };
+    const bar = progressBar(0, `progress of ${job.id}`);
+    cells.progress.append(bar);
+    const tr = h('tr', { 'data-job': job.id }, h('td', {}, link), cells.kind, cells.state, cells.progress,
+      cells.eta, cells.created);
+    return { tr, cells, bar, state: null };
+  }
+
+  function updateJobRow(row, job) {
+    row.cells.kind.textContent = job.kind;
+    if (row.state !== job.state) {
+      clear(row.cells.state);
+      row.cells.state.append(stateBadge(job.state));
+      row.state = job.state;
+    }
+    updateProgressBar(row.bar, job.state === 'succeeded' ? 1 : job.progress);
+    row.cells.eta.textContent = job.state === 'running' ? formatEta(job.eta_s) : '—';
+    row.cells.created.textContent = formatTime(job.created_at);
+    row.cells.created.title = job.created_at || '';
+  }
+
+  async function refreshJobs() {
+    const { data } = await api('GET', jobsQuery());
+    const jobs = (data && data.jobs) || [];
+    const body = $('jobs-body');
+    const seen = new Set();
+    jobs.forEach((job) => {
+      let row = jobRows.get(job.id);
+      if (!row) {
+        row = makeJobRow(job);
+        jobRows.set(job.id, row);
+      }
+      updateJobRow(row, job);
+      seen.add(job.id);
+    });
+    for (const [id, row] of jobRows) {
+      if (!seen.has(id)) {
+        row.tr.remove();
+        jobRows.delete(id);
+      }
+    }
+    // Reorder only when the order changed (moving a focused row would drop its focus).
+    const want = jobs.map((j) => jobRows.get(j.id).tr);
+    const have = Array.from(body.children);
+    if (want.length !== have.length || want.some((tr, i) => tr !== have[i])) {
+      want.forEach((tr) => body.appendChild(tr));
+    }
+    $('jobs-empty').hidden = jobs.length > 0;
+    $('jobs-more').hidden = !data.next_page_token || listLimit >= 200;
+    $('jobs-caption').textContent = 'Newest first; updates every second.';
+  }
+
+  // ---------------------------------------------------------------- reward form
+
+  let validateTimer = 0;
+  let validateSeq = 0;
+  let lastError = null;  // {line, col} of the shown DSL error
+
+  function utf8ColumnToIndex(line, col) {
+    // The server's column is 1-based in bytes; find the matching UTF-16 index.
+    const enc = new TextEncoder();
+    let bytes = 0;
+    let i = 0;
+    for (const ch of line) {
+      if (bytes >= col - 1) break;
+      bytes += enc.encode(ch).length;
+      i += ch.length;
+    }
+    return i;
+  }
+
+  function renderGutter(errorLine) {
+    const src = $('spec-source').value;
+    const lines = src.split('\n').length;
+    const g = $('spec-gutter');
+    clear(g);
+    for (let i = 1; i <= Math.max(lines, 1); i++) {
+      g.append(h('span', { class: i === errorLine ? 'ln err' : 'ln' }, i === errorLine ? `▶${i}` : String(i)), '\n');
+    }
+    g.scrollTop = $('spec-source').scrollTop;
+  }
+
+  function showSpecOk(data) {
+    lastError = null;
+    const status = $('spec-status');
+    status.className = 'spec-status ok';
+    const vars = (data.variables || []).map((v) => (typeof v === 'string' ? v : v.name)).filter(Boolean);
+    const warnings = (data.audit && data.audit.warnings) || [];
+    status.textContent = `✓ valid${vars.length ? ` · reads ${vars.join(', ')}` : ''}` +
+      `${warnings.length ? ` · ${warnings.length} audit warning${warnings.length > 1 ? 's' : ''}` : ''}`;
+    const ex = $('spec-excerpt');
+    clear(ex);
+    ex.hidden = warnings.length === 0;
+    warnings.forEach((w) => ex.append(`⚠ ${w.code || 'warning'}: ${w.message || ''}\n`));
+    $('spec-goto').hidden = true;
+    $('spec-source').removeAttribute('aria-invalid');
+    renderGutter(0);
+  }
+
+  function showSpecError(err) {
+    const status = $('spec-status');
+    status.className = 'spec-status bad';
+    const line = Number(err.line) || 0;
+    const col = Number(err.col) || 0;
+    status.textContent = line ? `✗ line ${line}, column ${col}: ${err.message}` : `✗ ${err.message || 'invalid'}`;
+    const ex = $('spec-excerpt');
+    clear(ex);
+    if (line) {
+      const text = $('spec-source').value.split('\n')[line - 1] || '';
+      const idx = utf8ColumnToIndex(text, col);
+      const num = String(line);
+      ex.append(h('span', { class: 'ex-line' }, `${num} | ${text}`), '\n',
+        h('span', { class: 'caret' }, `${' '.repeat(num.length)} | ${' '.repeat(idx)}^ ${err.message}`));
+      ex.hidden = false;
+      lastError = { line, col };
+    } else {
+      ex.hidden = true;
+      lastError = null;
+    }
+    $('spec-goto').hidden = !lastError;
+    $('spec-source').setAttribute('aria-invalid', 'true');
+    renderGutter(line);
+  }
+
+  async function validateSpec() {
+    const source = $('spec-source').value;
+    const seq = ++validateSeq;
+    if (source.trim() === '') {
+      $('spec-status').className = 'spec-status';
+      $('spec-status').textContent = 'Type a reward, e.g. off_track ? -1 : cos(psi) - abs(d)';
+      $('spec-excerpt').hidden = true;
+      $('spec-goto').hidden = true;
+      renderGutter(0);
+      return;
+    }
+    $('spec-status').className = 'spec-status';
+    $('spec-status').textContent = 'checking…';
+    try {
+      const { data } = await api('POST', '/v1/validate', { source });
+      if (seq === validateSeq) showSpecOk(data || {});
+    } catch (e) {
+      if (seq !== validateSeq) return;
+      if (e instanceof ApiError && e.error && (e.error.line || e.status === 400 || e.status === 422)) {
+        showSpecError(e.error);
+      } else {
+        $('spec-status').className = 'spec-status bad';
+        $('spec-status').textContent = `Could not check: ${describeError(e)}`;
+      }
+    }
+  }
+
+  function gotoError() {
+    if (!lastError) return;
+    const ta = $('spec-source');
+    const lines = ta.value.split('\n');
+    let offset = 0;
+    for (let i = 0; i < lastError.line - 1 && i < lines.length; i++) offset += lines[i].length + 1;
+    offset += utf8ColumnToIndex(lines[lastError.line - 1] || '', lastError.col);
+    ta.focus();
+    ta.setSelectionRange(offset, Math.min(ta.value.length, offset + 1));
+  }
+
+  async function loadStoredRewards() {
+    const box = $('stored-rewards');
+    try {
+      const { data } = await api('GET', '/v1/rewards?limit=200');
+      const rewards = (data && data.rewards) || [];
+      const checked = new Set(Array.from(box.querySelectorAll('input:checked')).map((i) => i.value));
+      clear(box);
+      if (rewards.length === 0) box.append(h('span', { class: 'muted' }, 'No stored rewards yet.'));
+      rewards.forEach((r) => {
+        box.append(h('label', { class: 'check' },
+          h('input', { type: 'checkbox', value: r.id, checked: checked.has(r.id) }), ` ${r.name}`));
+      });
+    } catch (e) {
+      clear(box);
+      box.append(h('span', { class: 'muted' }, `Could not list rewards: ${describeError(e)}`));
+    }
+  }
+
+  function enterNewView() {
+    loadStoredRewards();
+    renderGutter(lastError ? lastError.line : 0);
+  }
+
+  function intField(id, field) {
+    const v = Number($(id).value);
+    if (!Number.isInteger(v) || v < 0) throw new ApiError(422, { field, message: 'must be a whole number ≥ 0' });
+    return v;
+  }
+
+  async function submitRank(ev) {
+    ev.preventDefault();
+    const status = $('submit-status');
+    const name = $('spec-name').value.trim();
+    const source = $('spec-source').value;
+    if (!name) {
+      status.textContent = 'Give the reward a name first.';
+      $('spec-name').focus();
+      return;
+    }
+    if (!source.trim()) {
+      status.textContent = 'Paste a reward spec first.';
+      $('spec-source').focus();
+      return;
+    }
+    const button = $('submit-rank');
+    button.disabled = true;
+    status.textContent = 'submitting…';
+    try {
+      const config = {
+        tracks: { seed: intField('cfg-seed', 'tracks.seed'), count: intField('cfg-tracks', 'tracks.count') },
+        mcts: { iterations: intField('cfg-iterations', 'mcts.iterations') },
+        env: { max_steps: intField('cfg-max-steps', 'env.max_steps') },
+      };
+      const reward = await api('POST', '/v1/rewards', { name, source });
+      const ids = [reward.data.id];
+      $('stored-rewards').querySelectorAll('input:checked').forEach((i) => {
+        if (!ids.includes(i.value)) ids.push(i.value);
+      });
+      const job = await api('POST', '/v1/jobs', { kind: 'rank', rewards: ids, ...config });
+      status.textContent = job.data.cached ? `Answered from the store: ${job.data.id}` : `Queued ${job.data.id}`;
+      announce(status.textContent);
+      window.location.hash = `#/jobs/${encodeURIComponent(job.data.id)}`;
+    } catch (e) {
+      if (e instanceof ApiError && e.error && e.error.line) showSpecError(e.error);
+      status.textContent = `Not submitted: ${e instanceof ApiError && e.status === 409
+        ? 'a reward with this name but a different source is stored; choose another name'
+        : describeError(e)}`;
+    } finally {
+      button.disabled = false;
+    }
+  }
+
+  // ---------------------------------------------------------------- job page
+
+  const jobView = { id: '', renderedKey: '', bar: null };
+
+  function enterJobView(id) {
+    if (jobView.id !== id) {
+      jobView.id = id;
+      jobView.renderedKey = '';
+      clear($('job-summary'));
+      clear($('job-body'));
+    }
+  }
+
+  function summaryList(job) {
+    const bar = progressBar(job.state === 'succeeded' ? 1 : job.progress, `progress of ${job.id}`);
+    jobView.bar = bar;
+    const eta = h('dd', { id: 'job-eta' }, job.state === 'running' ? formatEta(job.eta_s) : '—');
+    const dl = h('dl', { class: 'summary' },
+      h('dt', {}, 'State'), h('dd', { id: 'job-state' }, stateBadge(job.state)),
+      h('dt', {}, 'Kind'), h('dd', {}, job.kind),
+      h('dt', {}, 'Progress'), h('dd', {}, bar),
+      h('dt', {}, 'ETA'), eta,
+      h('dt', {}, 'Created'), h('dd', {}, formatTime(job.created_at)),
+      h('dt', {}, 'Started'), h('dd', {}, formatTime(job.started_at)),
+      h('dt', {}, 'Finished'), h('dd', {}, formatTime(job.finished_at)));
+    const parts = [dl];
+    if (!FINAL_STATES.has(job.state)) {
+      parts.push(h('button', { type: 'button', class: 'secondary', onclick: () => cancelJob(job.id) }, 'Cancel job'));
+    }
+    if (job.cached) parts.push(h('p', { class: 'muted' }, 'Answered from the store (identical config).'));
+    return parts;
+  }
+
+  async function cancelJob(id) {
+    try {
+      await api('POST', `/v1/jobs/${encodeURIComponent(id)}/cancel`);
+      announce('Cancel requested.');
+    } catch (e) {
+      announce(`Could not cancel: ${describeError(e)}`);
+    }
+    pollNow();
+  }
+
+  function plotUrl(id, name, query) {
+    const q = query ? `?${new URLSearchParams(query)}` : '';
+    return `/v1/jobs/${encodeURIComponent(id)}/plots/${name}.svg${q}`;
+  }
+
+  // An <img> of a plot; when it fails, the server's JSON error is fetched and shown.
+  function plotFigure(url, alt, caption) {
+    const note = h('p', { class: 'plot-error', role: 'status', hidden: true });
+    const img = h('img', { src: url, alt, width: 800, height: 500, class: 'plot', loading: 'lazy' });
+    img.addEventListener('error', async () => {
+      note.hidden = false;
+      note.textContent = 'Plot unavailable.';
+      try {
+        const res = await fetch(img.src, { cache: 'no-store' });
+        const data = await res.json().catch(() => null);
+        note.textContent = `Plot unavailable: ${(data && data.error && data.error.message) || `HTTP ${res.status}`}`;
+      } catch (e) { note.textContent = 'Plot unavailable: cannot reach the server.'; }
+    });
+    img.addEventListener('load', () => { note.hidden = true; });
+    const fig = h('figure', {}, img, h('figcaption', {}, caption, ' ', h('a', { href: url }, 'open SVG')), note);
+    fig.setImage = (newUrl) => { note.hidden = true; img.src = newUrl; fig.querySelector('figcaption a').href = newUrl; };
+    return fig;
+  }
+
+  function rankTable(result) {
+    const head = ['Rank', 'Candidate', 'Mean steps', '95 % CI', 'Median', 'Success', 'Mean |d| (m)',
+      'Mean |ψ| (rad)', 'Return', 'Episodes', 'vs next'];
+    const row = (r, rank, sep) => h('tr', {},
+      h('td', {}, rank), h('th', { scope: 'row' }, r.name),
+      h('td', {}, fixed(r.mean_steps, 1)),
+      h('td', {}, Array.isArray(r.ci95) ? `[${fixed(r.ci95[0], 1)}, ${fixed(r.ci95[1], 1)}]` : '—'),
+      h('td', {}, fixed(r.median_steps, 1)),
+      h('td', {}, typeof r.success_rate === 'number' ? `${Math.round(r.success_rate * 100)} %` : '—'),
+      h('td', {}, fixed(r.mean_abs_d, 3)), h('td', {}, fixed(r.mean_abs_psi, 4)),
+      h('td', {}, fixed(r.mean_return, 2)), h('td', {}, r.episodes ?? '—'), h('td', {}, sep));
+    const ranking = result.ranking || [];
+    const body = h('tbody', {}, ranking.map((r, i) => row(r, r.rank ?? i + 1,
+      i === ranking.length - 1 ? '' : r.separated_from_next ? 'separated' : '≈ not separated')));
+    const refs = (result.references || []).map((r) => row(r, 'ref', ''));
+    if (refs.length) {
+      body.append(h('tr', { class: 'refs-head' }, h('td', { colspan: head.length }, 'References (same tracks, not ranked)')));
+      refs.forEach((r) => body.append(r));
+    }
+    return h('table', { class: 'result', id: 'ranking-table' },
+      h('caption', {}, 'Ranking: mean steps before leaving the lane, best first'),
+      h('thead', {}, h('tr', {}, head.map((c) => h('th', { scope: 'col' }, c)))), body);
+  }
+
+  function rankPlots(job) {
+    const config = job.config || {};
+    const tracks = config.tracks || {};
+    const seed0 = Number(tracks.seed) || 0;
+    const count = Math.max(1, Math.min(100, Number(tracks.count) || 1));
+    const ranking = plotFigure(plotUrl(job.id, 'ranking'),
+      'Bar chart of mean steps per candidate with 95 % confidence whiskers and reference lines', 'Ranking.');
+    ranking.id = 'plot-ranking';
+
+    const seedSelect = h('select', { id: 'traj-seed' });
+    for (let i = 0; i < count; i++) seedSelect.append(h('option', { value: seed0 + i }, `seed ${seed0 + i}`));
+    const traj = plotFigure(plotUrl(job.id, 'trajectories', { seed: seed0 }),
+      'Map of the track with lane edges and every candidate\'s path; crosses mark points outside the lane',
+      'Trajectories on one track.');
+    traj.id = 'plot-trajectories';
+    seedSelect.addEventListener('change', () => traj.setImage(plotUrl(job.id, 'trajectories', { seed: seedSelect.value })));
+
+    const stepInput = h('input', { id: 'tree-step', type: 'number', min: 0, value: 0 });
+    const tree = plotFigure(plotUrl(job.id, 'tree', { step: 0 }),
+      'Search tree of the winning candidate at one decision; node size and shade show visit counts',
+      'Search tree of the winner.');
+    tree.id = 'plot-tree';
+    const treeForm = h('form', { class: 'inline', onsubmit: (ev) => {
+      ev.preventDefault();
+      tree.setImage(plotUrl(job.id, 'tree', { step: stepInput.value, seed: seedSelect.value }));
+    } }, h('label', {}, 'Decision step ', stepInput), h('button', { type: 'submit' }, 'Show tree'));
+
+    return [h('h3', {}, 'Plots'), ranking,
+      h('label', { class: 'inline' }, 'Track ', seedSelect), traj, treeForm, tree];
+  }
+
+  function artifactList(id) {
+    const list = h('ul', { class: 'artifacts' }, h('li', { class: 'muted' }, 'loading…'));
+    api('GET', `/v1/jobs/${encodeURIComponent(id)}/artifacts`).then(({ data }) => {
+      clear(list);
+      const items = (data && data.artifacts) || [];
+      if (items.length === 0) list.append(h('li', { class: 'muted' }, 'none'));
+      items.forEach((a) => list.append(h('li', {},
+        h('a', { href: `/v1/artifacts/${encodeURIComponent(a.id)}` }, a.name),
+        ` — ${a.kind}, ${a.content_type}, ${a.size} bytes`)));
+    }).catch((e) => {
+      clear(list);
+      list.append(h('li', { class: 'muted' }, `Could not list artifacts: ${describeError(e)}`));
+    });
+    return list;
+  }
+
+  function jobDetails(job) {
+    const parts = [];
+    if (job.state === 'failed' || job.state === 'cancelled') {
+      const err = job.error || {};
+      parts.push(h('p', { class: 'error-box', role: 'alert' },
+        `${job.state === 'failed' ? 'Failed' : 'Cancelled'}: ${err.message || '(no message)'}${err.code ? ` (${err.code})` : ''}`));
+    }
+    const result = job.result;
+    if (job.state === 'succeeded' && result) {
+      if (job.kind === 'rank') {
+        parts.push(h('h3', {}, 'Result'), rankTable(result));
+        parts.push(...rankPlots(job));
+      } else if (job.kind === 'train') {
+        parts.push(h('h3', {}, 'Learning curve'),
+          plotFigure(plotUrl(job.id, 'curve'), 'Episode steps and return over training steps, raw and smoothed', 'Learning curve.'));
+      } else if (job.kind === 'mpc') {
+        parts.push(h('h3', {}, 'MPC reference'),
+          plotFigure(plotUrl(job.id, 'mpc'), 'Track with the MPC path, lateral offset and steering over time', 'MPC reference.'));
+      }
+      if (job.kind !== 'rank') {
+        parts.push(h('details', {}, h('summary', {}, 'Result (JSON)'), h('pre', { class: 'json' }, JSON.stringify(result, null, 2))));
+      }
+    }
+    const config = job.config || {};
+    const names = (config.rewards || []).map((r) => r && r.name).filter(Boolean);
+    if (names.length) {
+      parts.push(h('h3', {}, 'Candidates'), h('ul', { class: 'candidates' }, names.map((n) => h('li', {}, n))));
+    }
+    parts.push(h('details', {}, h('summary', {}, 'Config (JSON)'), h('pre', { class: 'json' }, JSON.stringify(config, null, 2))));
+    if (FINAL_STATES.has(job.state)) parts.push(h('h3', {}, 'Artifacts'), artifactList(job.id));
+    return parts;
+  }
+
+  async function refreshJob(id) {
+    const { data: job } = await api('GET', `/v1/jobs/${encodeURIComponent(id)}`);
+    if (id !== jobView.id) return;
+    $('job-heading').textContent = `Job ${job.id}`;
+    const key = `${job.state}|${job.cancel_requested}`;
+    if (key !== jobView.renderedKey) {
+      const s = $('job-summary');
+      clear(s);
+      s.append(...summaryList(job));
+      const b = $('job-body');
+      clear(b);
+      b.append(...jobDetails(job));
+      if (jobView.renderedKey && FINAL_STATES.has(job.state)) announce(`Job ${job.id} ${job.state}.`);
+      jobView.renderedKey = key;
+    } else if (jobView.bar) {
+      updateProgressBar(jobView.bar, job.state === 'succeeded' ? 1 : job.progress);
+      $('job-eta').textContent = job.state === 'running' ? formatEta(job.eta_s) : '—';
+    }
+  }
+
+  // ---------------------------------------------------------------- wiring
+
+  function init() {
+    $('filter-state').addEventListener('change', pollNow);
+    $('filter-kind').addEventListener('change', pollNow);
+    $('jobs-more').addEventListener('click', () => { listLimit = Math.min(200, listLimit + 50); pollNow(); });
+    const ta = $('spec-source');
+    ta.addEventListener('input', () => {
+      renderGutter(lastError ? lastError.line : 0);
+      window.clearTimeout(validateTimer);
+      validateTimer = window.setTimeout(validateSpec, VALIDATE_DEBOUNCE_MS);
+    });
+    ta.addEventListener('scroll', () => { $('spec-gutter').scrollTop = ta.scrollTop; });
+    $('spec-goto').addEventListener('click', gotoError);
+    $('spec-form').addEventListener('submit', submitRank);
+    $('token-button').addEventListener('click', () => askToken(''));
+    updateTokenButton();
+    document.addEventListener('visibilitychange', () => { if (!document.hidden) pollNow(); });
+    window.addEventListener('online', pollNow);
+    window.addEventListener('hashchange', showRoute);
+    validateSpec();
+    showRoute();
+  }
+
+  init();
+})();

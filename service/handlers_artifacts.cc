@@ -1,0 +1,54 @@
+// GET /v1/jobs/{id}/artifacts, GET /v1/artifacts/{id}, POST /v1/models/{id}/act.
+#include "service/api_error.h"
+#include "service/handlers.h"
+#include "service/model_cache.h"
+#include "service/request_json.h"
+
+namespace ra::service {
+namespace {
+
+HttpResponse ListArtifacts(ServiceContext& ctx, const HttpRequest& req) {
+  const std::string id(req.Param("id"));
+  if (auto job = ctx.store.GetJob(id); !job) return ErrorResponse(job.error());
+  auto list = ctx.store.ListArtifacts(id);
+  if (!list) return ErrorResponse(list.error());
+  nlohmann::json items = nlohmann::json::array();
+  for (const auto& a : *list) {
+    items.push_back({{"id", a.id},
+                     {"name", a.name},
+                     {"kind", a.kind},
+                     {"content_type", a.content_type},
+                     {"size", a.size},
+                     {"created_at", a.created_at},
+                     {"href", "/v1/artifacts/" + a.id}});
+  }
+  return JsonResponse(200, {{"job_id", id}, {"artifacts", items}});
+}
+
+HttpResponse GetArtifact(ServiceContext& ctx, const HttpRequest& req) {
+  auto a = ctx.store.GetArtifact(req.Param("id"));
+  if (!a) return ErrorResponse(a.error());
+  HttpResponse r;
+  r.content_type = a->content_type;
+  r.SetHeader("Content-Disposition", "inline; filename=\"" + a->name + "\"");
+  r.SetHeader("Cache-Control", "public, max-age=31536000, immutable");  // artifacts never change
+  r.body = std::move(a->data);
+  return r;
+}
+
+}  // namespace
+
+void RegisterArtifactRoutes(Router& router, ServiceContext& ctx) {
+  router.Add("GET", "/v1/jobs/{id}/artifacts", [&ctx](const HttpRequest& r) { return ListArtifacts(ctx, r); });
+  router.Add("GET", "/v1/artifacts/{id}", [&ctx](const HttpRequest& r) { return GetArtifact(ctx, r); });
+  auto models = std::make_shared<ModelCache>(ctx.store);
+  router.Add("POST", "/v1/models/{id}/act", [models](const HttpRequest& r) {
+    auto body = ParseJsonBody(r);
+    if (!body) return ErrorResponse(body.error());
+    auto out = models->Act(r.Param("id"), *body);
+    if (!out) return ErrorResponse(out.error());
+    return JsonResponse(200, *out);
+  });
+}
+
+}  // namespace ra::service

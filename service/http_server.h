@@ -1,0 +1,49 @@
+// The HTTP adapter: cpp-httplib behind our HttpRequest/HttpResponse. Every request goes
+// to one handler (the request pipeline); requests httplib refuses before routing (body
+// over the limit ⇒ 413, malformed ⇒ 400) reach the same handler with adapter_status set,
+// so they are logged, counted and answered with the usual JSON error body.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "common/error.h"
+#include "service/http_message.h"
+
+namespace ra::service {
+
+struct HttpServerOptions {
+  std::string host = "127.0.0.1";        // bind address; loopback unless told otherwise
+  int port = 8080;                       // 0 = pick a free port
+  std::size_t max_body_bytes = 1 << 20;  // larger bodies get 413
+  int threads = 64;                      // connection threads (keep-alive holds one each)
+  int keep_alive_max_requests = 100000;  // requests per keep-alive connection
+  int keep_alive_timeout_s = 5;          // idle keep-alive connection lifetime, s
+  int read_timeout_s = 10;               // per read on a connection, s
+  int write_timeout_s = 10;              // per write, s
+};
+
+using HttpHandler = std::function<HttpResponse(HttpRequest&)>;
+
+class HttpServer {
+ public:
+  HttpServer(HttpServerOptions options, HttpHandler handler);
+  ~HttpServer();
+  HttpServer(const HttpServer&) = delete;
+  HttpServer& operator=(const HttpServer&) = delete;
+
+  // Binds the socket; returns the bound port (useful with port 0).
+  Result<int> Bind();
+  // Serves until Stop(); call after Bind().
+  void Serve();
+  // Stops accepting and returns Serve(); safe from any thread.
+  void Stop();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ra::service

@@ -1,0 +1,93 @@
+// One kind of job (rank, train, mpc, tune): how its request is validated and normalised,
+// and how it runs. Kinds live in <kind>_job.cc and are added to the registry by
+// RegisterBuiltinKinds (job_kinds.cc) when their engine is linked.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "common/error.h"
+#include "common/run_control.h"
+#include "service/service_config.h"
+
+namespace ra::service {
+
+struct JobArtifact {
+  std::string name;          // unique per job ("report.json")
+  std::string kind;          // model | trajectory | tree | report | curve
+  std::string content_type;  // served with it
+  std::string data;
+  std::string id;            // optional: preset when the result must name it (models)
+};
+
+struct JobOutput {
+  nlohmann::json result;              // stored and returned as the job's "result"
+  std::vector<JobArtifact> artifacts;
+  std::int64_t sim_steps = 0;         // simulator steps spent (metrics)
+};
+
+struct JobContext {
+  const nlohmann::json& config;  // the normalised config (JobKind::Normalize's output)
+  const RunControl& control;     // progress and cancellation
+  int threads = 0;               // threads the engine may use (0 = all cores)
+};
+
+class JobKind {
+ public:
+  virtual ~JobKind() = default;
+  virtual std::string_view Name() const = 0;
+  // Whether `rewards` is required (true), optional (false) … and how many at most.
+  virtual int MinRewards() const { return 1; }
+  virtual int MaxRewards() const { return 1; }
+  // `request` has "rewards" already resolved to [{name, source, params}] and no
+  // "kind"/"force". Reads every other key strictly (unknown ⇒ error naming it), applies
+  // the limits and returns the complete config with every default filled in, so that
+  // equal configs serialise to equal text (the cache key).
+  virtual Result<nlohmann::json> Normalize(const nlohmann::json& request,
+                                           const JobLimits& limits) const = 0;
+  virtual Result<JobOutput> Run(const JobContext& context) const = 0;
+};
+
+class JobKindRegistry {
+ public:
+  void Add(std::shared_ptr<const JobKind> kind) { kinds_[std::string(kind->Name())] = std::move(kind); }
+  const JobKind* Find(std::string_view name) const {
+    auto it = kinds_.find(std::string(name));
+    return it == kinds_.end() ? nullptr : it->second.get();
+  }
+  std::vector<std::string> Names() const {
+    std::vector<std::string> out;
+    for (const auto& [name, _] : kinds_) out.push_back(name);
+    return out;
+  }
+
+ private:
+  std::map<std::string, std::shared_ptr<const JobKind>> kinds_;
+};
+
+// 422 "over_limit" naming `field` when value > cap (a service cap, documented).
+inline Status CapAt(std::int64_t value, std::int64_t cap, const std::string& field) {
+  if (value <= cap) return {};
+  Error e{ErrorKind::kLimit, "over_limit",
+          field + ": " + std::to_string(value) + " is over this server's cap of " + std::to_string(cap),
+          {}, field};
+  return std::unexpected(std::move(e));
+}
+
+// The request without "rewards" (which the generic layer resolved).
+inline nlohmann::json WithoutRewards(const nlohmann::json& request) {
+  nlohmann::json j = request;
+  j.erase("rewards");
+  return j;
+}
+
+// rank (mcts), train (dqn), mpc and tune (baselines), each when its engine is linked.
+void RegisterBuiltinKinds(JobKindRegistry& registry);
+
+}  // namespace ra::service

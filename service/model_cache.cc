@@ -1,0 +1,98 @@
+#include "service/model_cache.h"
+
+#include <vector>
+
+#if RA_HAVE_DQN
+#include "dqn/checkpoint.h"
+#include "dqn/dqn_policy.h"
+#endif
+
+namespace ra::service {
+
+#if RA_HAVE_DQN
+struct ModelCache::Entry {
+  std::string artifact_id;
+  std::string job_id;
+  dqn::Checkpoint checkpoint;
+};
+#else
+struct ModelCache::Entry {
+  std::string artifact_id;
+  std::string job_id;
+};
+#endif
+
+ModelCache::ModelCache(Store& store) : store_(store) {}
+ModelCache::~ModelCache() = default;
+
+Result<std::shared_ptr<const ModelCache::Entry>> ModelCache::Load(std::string_view id) {
+  {
+    std::lock_guard lock(mu_);
+    for (auto it = entries_.begin(); it != entries_.end(); ++it) {
+      if ((*it)->artifact_id == id || (*it)->job_id == id) {
+        auto e = *it;
+        entries_.erase(it);
+        entries_.push_front(e);
+        return e;
+      }
+    }
+  }
+  std::string artifact_id(id);
+  if (id.starts_with("job_")) {
+    auto list = store_.ListArtifacts(id);
+    if (!list) return std::unexpected(list.error());
+    artifact_id.clear();
+    for (const auto& a : *list) {
+      if (a.kind == "model") artifact_id = a.id;
+    }
+    if (artifact_id.empty()) {
+      return MakeError(ErrorKind::kNotFound, "not_found", "job '" + std::string(id) + "' has no trained model");
+    }
+  }
+  auto art = store_.GetArtifact(artifact_id);
+  if (!art) return std::unexpected(art.error());
+  if (art->kind != "model") {
+    return MakeError(ErrorKind::kNotFound, "not_found", "artifact '" + artifact_id + "' is not a model");
+  }
+#if RA_HAVE_DQN
+  auto checkpoint = dqn::ParseCheckpoint(art->data);
+  if (!checkpoint) return std::unexpected(checkpoint.error());
+  auto entry = std::make_shared<Entry>(Entry{art->id, art->job_id, std::move(*checkpoint)});
+  std::lock_guard lock(mu_);
+  entries_.push_front(entry);
+  if (entries_.size() > kCapacity) entries_.pop_back();
+  return std::shared_ptr<const Entry>(entry);
+#else
+  return MakeError(ErrorKind::kUnavailable, "not_available", "this build has no DQN engine");
+#endif
+}
+
+Result<nlohmann::json> ModelCache::Act(std::string_view id, const nlohmann::json& body) {
+  if (!body.is_object()) return FieldError("(body)", "must be a JSON object {obs:[10 numbers]}");
+  for (const auto& [key, _] : body.items()) {
+    if (key != "obs") return FieldError(key, "unknown key");
+  }
+  if (!body.contains("obs") || !body["obs"].is_array()) return FieldError("obs", "is required: an array of 10 numbers");
+  std::vector<double> obs;
+  for (const auto& v : body["obs"]) {
+    if (!v.is_number()) return FieldError("obs", "must contain only numbers");
+    obs.push_back(v.get<double>());
+  }
+  auto entry = Load(id);
+  if (!entry) return std::unexpected(entry.error());
+#if RA_HAVE_DQN
+  auto act = dqn::Act((*entry)->checkpoint.network, obs);
+  if (!act) {
+    Error e = act.error();
+    e.field = "obs";
+    return std::unexpected(std::move(e));
+  }
+  nlohmann::json out = dqn::ToJson(*act);
+  out["model_id"] = (*entry)->artifact_id;
+  return out;
+#else
+  return MakeError(ErrorKind::kUnavailable, "not_available", "this build has no DQN engine");
+#endif
+}
+
+}  // namespace ra::service

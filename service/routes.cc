@@ -1,0 +1,12 @@
+#include "service/handlers.h"
+
+namespace ra::service {
+
+void RegisterAllRoutes(Router& router, ServiceContext& ctx) {
+  RegisterSystemRoutes(router, ctx);
+  RegisterRewardRoutes(router, ctx);
+  RegisterJobRoutes(router, ctx);
+  RegisterArtifactRoutes(router, ctx);
+}
+
+}  // namespace ra::service

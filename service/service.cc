@@ -1,0 +1,57 @@
+#include "service/service.h"
+
+#include <spdlog/spdlog.h>
+
+#include "service/handlers.h"
+
+namespace ra::service {
+
+Result<std::unique_ptr<Service>> Service::Create(ServiceConfig config) {
+  std::unique_ptr<Service> s(new Service(std::move(config)));
+  auto store = OpenSqliteStore(s->config_.db_path, {.read_connections = 4});
+  if (!store) return std::unexpected(store.error());
+  s->store_ = std::move(*store);
+  // Jobs left running by a crash: run them again (results are deterministic).
+  auto recovered = s->store_->RecoverAbandoned();
+  if (!recovered) return std::unexpected(recovered.error());
+  if (*recovered > 0) spdlog::warn("event=recovered requeued={} reason=\"left running by a previous process\"", *recovered);
+
+  RegisterBuiltinKinds(s->kinds_);
+  for (const auto& k : s->config_.extra_kinds) s->kinds_.Add(k);
+  s->workers_ = std::make_unique<WorkerPool>(s->config_, *s->store_, s->kinds_, s->metrics_, s->events_);
+  s->context_.reset(new ServiceContext{s->config_, *s->store_, s->metrics_, s->kinds_, *s->workers_, s->events_,
+                                       s->shutting_down_});
+  RegisterAllRoutes(s->router_, *s->context_);
+  s->pipeline_ = std::make_unique<RequestPipeline>(s->router_, s->metrics_, s->config_.token,
+                                                   s->config_.http.max_body_bytes);
+  RequestPipeline* pipeline = s->pipeline_.get();
+  s->http_ = std::make_unique<HttpServer>(s->config_.http, [pipeline](HttpRequest& r) { return pipeline->Handle(r); });
+  return s;
+}
+
+Service::~Service() { Shutdown(); }
+
+Result<int> Service::Start() {
+  auto port = http_->Bind();
+  if (!port) return port;
+  port_ = *port;
+  workers_->Start();
+  serve_thread_ = std::thread([this] { http_->Serve(); });
+  started_ = true;
+  spdlog::info("event=listening host={} port={} workers={} db=\"{}\" auth={}", config_.http.host, port_,
+               config_.workers, config_.db_path, config_.token.empty() ? "off" : "on");
+  return port_;
+}
+
+void Service::Shutdown() {
+  if (stopped_) return;
+  stopped_ = true;
+  shutting_down_.store(true);
+  events_.Shutdown();  // long polls answer now
+  if (http_) http_->Stop();
+  if (serve_thread_.joinable()) serve_thread_.join();
+  if (workers_) workers_->Shutdown();
+  if (started_) spdlog::info("event=stopped");
+}
+
+}  // namespace ra::service

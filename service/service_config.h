@@ -1,0 +1,40 @@
+// Everything `rewardaudit serve` can be told, with defaults. Caps bound what one
+// request may ask for (422 naming the field beyond them); docs/service.md lists them.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "service/http_server.h"
+
+namespace ra::service {
+
+struct JobLimits {
+  int max_tracks = 1000;                  // tracks.count per job
+  int max_rewards = 16;                   // reward candidates per job
+  int max_iterations = 20000;             // mcts.iterations per decision
+  int max_rollout_depth = 1000;           // mcts.depth, steps
+  int max_episode_steps = 10000;          // env.max_steps
+  std::int64_t max_train_steps = 2000000; // dqn training steps
+  int max_tune_evaluations = 500;         // tune evaluations
+};
+
+class JobKind;
+
+struct ServiceConfig {
+  std::string db_path = "rewardaudit.db";  // SQLite file, created when missing
+  HttpServerOptions http;                  // host, port, body limit, threads
+  int workers = 1;                         // jobs run at once
+  int job_threads = 0;                     // threads per job (0 = all cores)
+  std::string token;                       // bearer token for mutating routes; empty = open
+  int max_queue = 100;                     // queued jobs beyond which submissions get 429
+  int max_wait_s = 60;                     // cap of ?wait= on GET /v1/jobs/{id}
+  double shutdown_grace_s = 5;             // running jobs may finish this long, then re-queue
+  double progress_interval_s = 0.25;       // least time between progress writes of a job
+  JobLimits limits;
+  std::vector<std::shared_ptr<const JobKind>> extra_kinds;  // tests add kinds here
+};
+
+}  // namespace ra::service
