@@ -52,7 +52,7 @@ function(ra_native_sources)
   endif()
 endfunction()
 
-foreach(dir common reward sim solvers mcts dqn baselines service cli)
+foreach(dir common reward sim solvers mcts dqn baselines plots service cli)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
