@@ -17,3 +17,7 @@ foreach(engine IN LISTS RA_SERVICE_ENGINES)
     target_compile_definitions(ra_service PRIVATE RA_HAVE_${upper}=1)
   endif()
 endforeach()
+# Parameter tuning (baselines/tune.h) is part of ra_baselines once it exists.
+if(TARGET ra_baselines AND "baselines" IN_LIST RA_SERVICE_ENGINES AND EXISTS ${PROJECT_SOURCE_DIR}/baselines/tune.h)
+  target_compile_definitions(ra_service PRIVATE RA_HAVE_TUNE=1)
+endif()

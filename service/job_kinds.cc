@@ -12,6 +12,8 @@ void RegisterTrainKind(JobKindRegistry& registry);
 #endif
 #if RA_HAVE_BASELINES && RA_HAVE_SOLVERS
 void RegisterMpcKind(JobKindRegistry& registry);
+#endif
+#if RA_HAVE_TUNE
 void RegisterTuneKind(JobKindRegistry& registry);
 #endif
 
@@ -24,6 +26,8 @@ void RegisterBuiltinKinds([[maybe_unused]] JobKindRegistry& registry) {
 #endif
 #if RA_HAVE_BASELINES && RA_HAVE_SOLVERS
   RegisterMpcKind(registry);
+#endif
+#if RA_HAVE_TUNE
   RegisterTuneKind(registry);
 #endif
 }

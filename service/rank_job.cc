@@ -66,8 +66,8 @@ class RankKind final : public JobKind {
     JobOutput out;
     out.result = mcts::ToJson(*report, false);
     out.sim_steps = report->sim_steps;
-    out.artifacts.push_back({"report.json", "report", "application/json", DumpJson(mcts::ToJson(*report, true))});
-    out.artifacts.push_back({"ranking.csv", "report", "text/csv", RankingCsv(*report)});
+    out.artifacts.push_back({"report.json", "report", "application/json", DumpJson(mcts::ToJson(*report, true)), ""});
+    out.artifacts.push_back({"ranking.csv", "report", "text/csv", RankingCsv(*report), ""});
     AddFirstTrackArtifacts(candidates, *config, *report, ctx, out);
     return out;
   }
@@ -98,12 +98,12 @@ class RankKind final : public JobKind {
       paths.push_back({{"name", cand.name}, {"steps", r.steps}, {"off_track", r.off_track}, {"x", xs}, {"y", ys}});
       if (cand.name == winner && policy.captured_tree()) tree = *policy.captured_tree();
     }
-    out.artifacts.push_back({"trajectories.csv", "trajectory", "text/csv", std::move(csv)});
+    out.artifacts.push_back({"trajectories.csv", "trajectory", "text/csv", std::move(csv), ""});
     out.artifacts.push_back({"trajectories.json", "trajectory", "application/json",
-                             DumpJson({{"seed", config.seed0}, {"paths", paths}})});
+                             DumpJson({{"seed", config.seed0}, {"paths", paths}}), ""});
     if (!tree.is_null()) {
       out.artifacts.push_back({"tree.json", "tree", "application/json",
-                               DumpJson({{"candidate", winner}, {"seed", config.seed0}, {"tree", tree}})});
+                               DumpJson({{"candidate", winner}, {"seed", config.seed0}, {"tree", tree}}), ""});
     }
   }
 };

@@ -55,7 +55,7 @@ class TestKind final : public JobKind {
 };
 
 struct TestServerOptions {
-  std::string token;
+  std::string token{};
   int workers = 2;
   int max_queue = 100;
   std::size_t max_body = 1 << 20;
