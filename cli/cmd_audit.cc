@@ -156,7 +156,8 @@ CommandRegistrar reg("audit", [](CLI::App& app, CliContext& ctx) {
   auto args = std::make_shared<AuditArgs>();
   auto* sub = app.add_subcommand("audit", "Static audit of a reward spec: range, dependencies, warnings");
   sub->add_option("file", args->file, "Reward spec file (.rwd); '-' reads stdin")->required();
-  sub->add_option("--param", args->params, "Override a parameter: NAME=VALUE (repeatable)");
+  sub->add_option("--param", args->params, "Override a parameter: NAME=VALUE (repeatable)")
+      ->allow_extra_args(false);  // one value per --param, so FILE is not swallowed
   sub->add_flag("--json", args->json, "Print a JSON report");
   sub->add_flag("--werror", args->werror, "Exit 1 when there are warnings");
   sub->add_option("--v", args->box.v, "Speed, m/s")->capture_default_str();

@@ -101,7 +101,8 @@ CommandRegistrar reg("check", [](CLI::App& app, CliContext& ctx) {
   auto args = std::make_shared<CheckArgs>();
   auto* sub = app.add_subcommand("check", "Validate reward spec files (FILE '-' reads stdin)");
   sub->add_option("files", args->files, "Reward spec files (.rwd)")->required();
-  sub->add_option("--param", args->params, "Override a parameter: NAME=VALUE (repeatable)");
+  sub->add_option("--param", args->params, "Override a parameter: NAME=VALUE (repeatable)")
+      ->allow_extra_args(false);  // one value per --param, so FILE is not swallowed
   sub->add_flag("--json", args->json, "Print a JSON report");
   sub->callback([args, &ctx] { ctx.exit_code = RunCheck(*args); });
 });

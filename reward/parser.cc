@@ -143,7 +143,7 @@ class Parser {
     return {};
   }
 
-  // A let's or the final expression: limits restart for each.
+  // root_expr := expr   (a let's or the final expression; the limits restart for each)
   Result<int> ParseRootExpr() {
     nodes_in_expr_ = 0;
     depth_ = 0;
@@ -305,6 +305,7 @@ class Parser {
                      t.span);
   }
 
+  // name_or_call := IDENT | IDENT '(' (expr (',' expr)*)? ')'
   Result<int> ParseNameOrCall() {
     const Token& name = Take();
     Node n;

@@ -44,6 +44,10 @@ TEST(Errors, UnknownFunctionSuggestsBuiltin) {
               {"unknown_identifier", 3, 5, "unknown function 'coss' — did you mean 'cos'?"});
 }
 
+TEST(Errors, PositionsCountBytesAndSurviveWindowsLineEnds) {
+  ExpectError("let a = 1;\r\n\ta + phi", {"unknown_identifier", 2, 6, "did you mean 'psi'?"});
+}
+
 TEST(Errors, WrongArity) {
   ExpectError("let a = 1;\nclamp(d,\n  0)", {"wrong_arity", 2, 1, "expected 3 arguments"});
   ExpectError("\n  atan2(d)", {"wrong_arity", 2, 3, "found 1"});
