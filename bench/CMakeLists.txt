@@ -10,8 +10,10 @@ function(ra_add_bench name)
 endfunction()
 
 ra_add_bench(bench_sim SOURCES bench_sim.cc DEPS ra_sim ra_baselines)
-ra_add_bench(bench_mcts SOURCES bench_mcts.cc DEPS ra_mcts ra_reward)
 
 # Reward DSL: evaluations/s of paper reward 3 in double, Dual<N>, Eigen AutoDiff, Interval.
 ra_add_bench(bench_reward SOURCES bench_reward.cc DEPS ra_reward)
 target_compile_definitions(bench_reward PRIVATE RA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+ra_add_bench(bench_mcts SOURCES bench_mcts.cc DEPS ra_mcts ra_reward)
+ra_add_bench(bench_mpc SOURCES bench_mpc.cc DEPS ra_baselines ra_solvers ra_sim)
+ra_add_bench(bench_dqn SOURCES bench_dqn.cc DEPS ra_dqn)
