@@ -8,3 +8,7 @@ endif()
 list(GET OMPL_LIBRARIES 0 RA_OMPL_LIBRARY)
 target_include_directories(ra_baselines SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(ra_baselines PRIVATE ${RA_OMPL_LIBRARY})
+# Tuning and the rank reference drive mcts::Rank (mcts does not depend on baselines).
+if(TARGET ra_mcts)
+  target_link_libraries(ra_baselines PUBLIC ra_mcts)
+endif()

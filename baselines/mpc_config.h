@@ -29,7 +29,7 @@ struct MpcConfig {
   double w_psi = 1.0;               // tracking weight on ψ², per rad²
   double w_ddelta = 0.0;            // weight on Δδ², per rad² (both objectives)
   double reward_scale = 1.0;        // reward objective: minimise −scale·Σ r
-  double smooth_epsilon = 1e-3;     // smoothing of abs/min/max/clamp/sign (reward objective)
+  double smooth_epsilon = 0.05;     // smoothing of abs/min/max/clamp/sign (reward objective)
   double lane_margin = 0.01;        // m kept from the lane edge by the NLP
   bool quantize = false;            // receding: drive the nearest discrete action
   int max_iterations = 3000;        // Ipopt max_iter per NLP
