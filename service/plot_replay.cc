@@ -16,7 +16,7 @@ namespace ra::service {
 namespace {
 
 Result<mcts::RankConfig> ConfigOf(const nlohmann::json& config) {
-  return mcts::RankConfigFromJson(WithoutRewards(config));
+  return mcts::RankConfigFromJson(WithoutGenericKeys(config));
 }
 
 }  // namespace
