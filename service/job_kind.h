@@ -80,12 +80,16 @@ inline Status CapAt(std::int64_t value, std::int64_t cap, const std::string& fie
   return std::unexpected(std::move(e));
 }
 
-// The request without "rewards" (which the generic layer resolved).
-inline nlohmann::json WithoutRewards(const nlohmann::json& request) {
-  nlohmann::json j = request;
+// A request or stored config without the keys the generic layer owns (kind, rewards,
+// from_job): what an engine's own strict FromJson reads.
+inline nlohmann::json WithoutGenericKeys(const nlohmann::json& config) {
+  nlohmann::json j = config;
+  j.erase("kind");
   j.erase("rewards");
+  j.erase("from_job");
   return j;
 }
+inline nlohmann::json WithoutRewards(const nlohmann::json& config) { return WithoutGenericKeys(config); }
 
 // rank (mcts), train (dqn), mpc and tune (baselines), each when its engine is linked.
 void RegisterBuiltinKinds(JobKindRegistry& registry);

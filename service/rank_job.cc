@@ -38,7 +38,7 @@ class RankKind final : public JobKind {
   int MaxRewards() const override { return mcts::kMaxCandidates; }
 
   Result<nlohmann::json> Normalize(const nlohmann::json& request, const JobLimits& limits) const override {
-    auto config = mcts::RankConfigFromJson(WithoutRewards(request));
+    auto config = mcts::RankConfigFromJson(WithoutGenericKeys(request));
     if (!config) return std::unexpected(config.error());
     if (auto s = CapAt(config->tracks, limits.max_tracks, "tracks.count"); !s) return std::unexpected(s.error());
     if (auto s = CapAt(config->mcts.iterations, limits.max_iterations, "mcts.iterations"); !s) {
@@ -52,7 +52,7 @@ class RankKind final : public JobKind {
   }
 
   Result<JobOutput> Run(const JobContext& ctx) const override {
-    auto config = mcts::RankConfigFromJson(WithoutRewards(ctx.config));
+    auto config = mcts::RankConfigFromJson(WithoutGenericKeys(ctx.config));
     if (!config) return std::unexpected(config.error());
     config->threads = ctx.threads;
     std::vector<mcts::Candidate> candidates;
