@@ -28,7 +28,7 @@ void DrawPanel(SvgWriter& svg, const Rect& area, const std::vector<double>& x, c
   Extent ye;
   for (double v : p.values) ye.Add(v);
   if (!ye.any) ye = {0, 1, true};
-  const Axes a = MakeAxes(area, xe, ye, 8, 4);
+  const Axes a = MakeAxes(area, xe, ye, 6, 4);
   DefineClip(svg, clip_id, area);
   DrawAxes(svg, a, x_labels ? "training step (environment steps)" : "", p.y_label);
   const std::size_t stride = std::max<std::size_t>(1, p.values.size() / kMaxRawPoints + 1);

@@ -96,7 +96,7 @@ std::string MpcSvg(const sim::Track& track, const MpcPlotData& data) {
   DrawLegend(svg, Rect{624, 54, 168, 100},
              {{"MPC path", path_style, Sample::kLineAndMarker},
               {"lane edge / limit", {"#555555", "5 3", Marker::kCircle}, Sample::kLine},
-              {"d(t), lateral offset", d_style, Sample::kLine},
+              {"d(t), offset", d_style, Sample::kLine},
               {"\xCE\xB4(t), steering", delta_style, Sample::kLine}});
   return svg.Finish();
 }

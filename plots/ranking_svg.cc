@@ -160,7 +160,7 @@ Result<std::string> RankingSvg(const nlohmann::json& report) {
   }
   DrawCategoryLabels(svg, a, bars, slot);
 
-  std::vector<LegendEntry> legend = {{"mean steps (95 % CI)", bar_style, Sample::kBar}};
+  std::vector<LegendEntry> legend = {{"mean, 95 % CI", bar_style, Sample::kBar}};
   if (std::isfinite(max_steps)) {
     const SeriesStyle c = CeilingStyle();
     svg.Open("g", {{"class", "guide ceiling"}});
@@ -182,7 +182,7 @@ Result<std::string> RankingSvg(const nlohmann::json& report) {
     svg.Close();
     legend.push_back({"MPC reference", m, Sample::kMarker});
   }
-  if (any_unseparated) legend.push_back({"\xE2\x89\x88 not separated from next", CeilingStyle(), Sample::kText});
+  if (any_unseparated) legend.push_back({"\xE2\x89\x88 not separated", CeilingStyle(), Sample::kText});
   DrawLegend(svg, Rect{area.right() + 14, area.y, kWidth - area.right() - 22, 200}, legend);
   return svg.Finish();
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -105,13 +106,13 @@ Result<std::string> TreeSvg(const nlohmann::json& tree, std::string_view caption
   SvgWriter svg(kWidth, kHeight, title, subtitle);
   DrawTitle(svg, title, subtitle);
 
-  const Rect area{40, 70, 600, 400};
+  const Rect area{30, 70, 560, 390};
   const double dx = t.leaves > 1 ? area.w / (t.leaves - 1) : 0;
   const double dy = t.max_depth > 0 ? area.h / t.max_depth : 0;
   auto px = [&](const TreeNode& n) { return t.leaves > 1 ? area.x + n.column * dx : area.x + area.w / 2; };
   auto py = [&](const TreeNode& n) { return area.y + n.depth * dy; };
   const double max_visits = std::max(1, root.visits);
-  const double r_max = std::clamp(std::min(dx, dy) * 0.45, 3.0, 14.0);
+  const double r_max = std::clamp(dy * 0.25, 4.0, 12.0);  // big nodes are few: overlap is rare
   auto radius = [&](int v) { return 1.2 + (r_max - 1.2) * std::sqrt(v / max_visits); };
   const std::vector<char> chosen_path = ChosenPath(t, chosen);
 
@@ -151,14 +152,15 @@ Result<std::string> TreeSvg(const nlohmann::json& tree, std::string_view caption
   svg.Close();
 
   // Legend: visit-count scale (size + intensity), the chosen branch, terminal nodes.
-  const Rect box{area.right() + 30, area.y, kWidth - area.right() - 38, 190};
+  const Rect box{area.right() + 24, area.y, kWidth - area.right() - 32, 190};
   svg.Open("g", {{"class", "legend"}});
   svg.Empty("rect", {{"x", Num(box.x)}, {"y", Num(box.y)}, {"width", Num(box.w)}, {"height", Num(box.h)},
                      {"fill", "#ffffff"}, {"stroke", "#bbbbbb"}});
-  svg.Label(box.x + 8, box.y + 18, "visits (size, intensity)");
-  const int levels[3] = {1, std::max(1, root.visits / 10), root.visits};
-  for (int k = 0; k < 3; ++k) {
-    const double cy = box.y + 40 + 26 * k;
+  svg.Label(box.x + 8, box.y + 18, "visits (size, shade)");
+  std::vector<int> levels = {1, std::max(1, root.visits / 10), std::max(1, root.visits)};
+  levels.erase(std::unique(levels.begin(), levels.end()), levels.end());
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    const double cy = box.y + 40 + 26 * static_cast<double>(k);
     svg.Empty("circle", {{"cx", Num(box.x + 24)}, {"cy", Num(cy)}, {"r", Num(radius(levels[k]))},
                          {"fill", kNodeColor}, {"fill-opacity", Num(0.15 + 0.85 * std::sqrt(levels[k] / max_visits))},
                          {"stroke", "#1b3a57"}, {"stroke-width", "0.6"}});
@@ -170,7 +172,7 @@ Result<std::string> TreeSvg(const nlohmann::json& tree, std::string_view caption
   svg.Label(box.x + 48, ly + 4, "chosen branch");
   svg.Empty("circle", {{"cx", Num(box.x + 24)}, {"cy", Num(ly + 26)}, {"r", "5"}, {"fill", "#ffffff"},
                        {"stroke", "#c00000"}, {"stroke-width", "2"}});
-  svg.Label(box.x + 48, ly + 30, "terminal (off track)");
+  svg.Label(box.x + 48, ly + 30, "left the lane");
   svg.Close();
   svg.Label(area.x, kHeight - 8, "rows: depth below the decision (one row per step); edges from a node: actions +0.1, 0, \xE2\x88\x92" "0.1 rad left to right");
   return svg.Finish();
