@@ -322,7 +322,7 @@
       want.forEach((tr) => body.appendChild(tr));
     }
     $('jobs-empty').hidden = jobs.length > 0;
-    $('jobs-more').hidden = !data.next_page_token || listLimit >= 200;
+    $('jobs-more').hidden = !data.next_page_token || jobs.length < listLimit || listLimit >= 200;
     $('jobs-caption').textContent = 'Newest first; updates every second.';
   }
 
