@@ -86,7 +86,8 @@ class MpcKind final : public JobKind {
     if (c->mpc.objective == baselines::MpcObjective::kReward) {
       const auto& first = ctx.config.at("rewards").at(0);
       reward::ParamOverrides overrides;
-      for (const auto& [k, v] : first.value("params", nlohmann::json::object()).items()) overrides[k] = v.get<double>();
+      const nlohmann::json params = first.value("params", nlohmann::json::object());
+      for (const auto& [k, v] : params.items()) overrides[k] = v.get<double>();
       auto smooth = reward::Compile(first.at("source").get<std::string>(), overrides,
                                     reward::CompileOptions{c->mpc.smooth_epsilon});
       if (!smooth) return std::unexpected(smooth.error());

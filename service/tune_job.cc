@@ -64,7 +64,8 @@ class TuneKind final : public JobKind {
     const nlohmann::json& entry = ctx.config.at("rewards").at(0);
     std::string source = entry.at("source").get<std::string>();
     reward::ParamOverrides overrides;
-    for (const auto& [k, v] : entry.value("params", nlohmann::json::object()).items()) overrides[k] = v.get<double>();
+    const nlohmann::json params = entry.value("params", nlohmann::json::object());
+    for (const auto& [k, v] : params.items()) overrides[k] = v.get<double>();
     if (!overrides.empty()) {  // the given overrides are the search's starting point
       auto rewritten = baselines::RewriteParams(source, overrides);
       if (!rewritten) return std::unexpected(rewritten.error());

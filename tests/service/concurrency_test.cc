@@ -71,7 +71,9 @@ TEST(Concurrency, EightClientsSubmitAndPollWithoutLosingJobs) {
     ASSERT_EQ(j.value("state", ""), "succeeded") << id;
   }
   std::int64_t total = 0;
-  for (const auto& n : *s.service().store().CountJobs()) total += n.count;
+  const auto counts = s.service().store().CountJobs();
+  ASSERT_TRUE(counts);
+  for (const auto& n : *counts) total += n.count;
   EXPECT_EQ(total, static_cast<std::int64_t>(accepted.size()));
   EXPECT_EQ(*s.service().store().IntegrityCheck(), "ok");
 }

@@ -1,0 +1,563 @@
+openapi: 3.1.0
+info:
+  title: rewardaudit
+  version: 0.1.0
+  summary: Audit and rank RL reward functions with MCTS, train the winner, serve the results.
+  description: |
+    HTTP/JSON service of `rewardaudit serve` (SPEC §7). All bodies are JSON unless stated.
+    Errors are `{"error": {"code", "message", "field"?, "line"?, "col"?, "request_id"}}`
+    with the status from one mapping (docs/service.md): 400 bad JSON, bad query or DSL
+    error; 401 missing/wrong token; 404 unknown id or route; 405 wrong method; 409 wrong
+    state or name taken; 413 body too large; 422 invalid config or over a cap (the
+    `field` names it); 429 queue full (with `Retry-After`); 500 internal; 503 shutting down.
+    When the server has a token (`--token` or env `RA_TOKEN`), every mutating route
+    (marked with the bearer security requirement) needs `Authorization: Bearer <token>`.
+    Every response carries `X-Request-Id` (the request's own, when it sent a sane one).
+servers:
+  - url: http://127.0.0.1:8080
+components:
+  securitySchemes:
+    bearer:
+      type: http
+      scheme: bearer
+  parameters:
+    Id:
+      name: id
+      in: path
+      required: true
+      schema: {type: string}
+    Limit:
+      name: limit
+      in: query
+      description: Page size, 1..200 (default 50).
+      schema: {type: integer, minimum: 1, maximum: 200}
+    PageToken:
+      name: page_token
+      in: query
+      description: The `next_page_token` of the previous page.
+      schema: {type: string}
+  responses:
+    BadRequest:
+      description: Bad JSON, bad query parameter, or a DSL error (with line and col).
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/ErrorBody'}
+          example: {error: {code: dsl_error, message: "expected an expression, found end of input", field: source, line: 1, col: 4, request_id: 5e7d2d5d-2}}
+    Unauthorized:
+      description: The route needs the bearer token.
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/ErrorBody'}
+          example: {error: {code: unauthorized, message: "this route needs 'Authorization: Bearer <token>' with the server's token", request_id: 5e7d2d5d-9}}
+    NotFound:
+      description: Unknown id.
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/ErrorBody'}
+          example: {error: {code: not_found, message: "job 'job_0123456789abcdef' does not exist", request_id: 5e7d2d5d-3}}
+    Conflict:
+      description: The resource's state does not allow the operation.
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/ErrorBody'}
+          example: {error: {code: job_finished, message: "job 'job_0123456789abcdef' already succeeded", request_id: 5e7d2d5d-4}}
+    TooLarge:
+      description: The body is over the server's limit (`--max-body`, default 1 MiB).
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/ErrorBody'}
+          example: {error: {code: payload_too_large, message: "the request body is over this server's limit of 1048576 bytes", request_id: 5e7d2d5d-6}}
+    Invalid:
+      description: Invalid config, unknown key or a value over a cap; `field` names it.
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/ErrorBody'}
+          example: {error: {code: over_limit, message: "tracks.count: 5000 is over this server's cap of 1000", field: tracks.count, request_id: 5e7d2d5d-7}}
+    QueueFull:
+      description: Too many queued jobs; retry after `Retry-After` seconds.
+      headers:
+        Retry-After:
+          schema: {type: integer}
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/ErrorBody'}
+          example: {error: {code: queue_full, message: "the job queue is full (100 queued); retry later", request_id: 5e7d2d5d-8}}
+    Unavailable:
+      description: Shutting down, or a capability this build lacks.
+      content:
+        application/json:
+          schema: {$ref: '#/components/schemas/ErrorBody'}
+          example: {error: {code: shutting_down, message: "the server is shutting down; retry on its successor", request_id: 5e7d2d5d-10}}
+  schemas:
+    ErrorBody:
+      type: object
+      required: [error]
+      properties:
+        error:
+          type: object
+          required: [code, message]
+          properties:
+            code: {type: string}
+            message: {type: string}
+            field: {type: string, description: "Dotted path of the offending field (\"rewards[0].source\", \"mcts.iterations\")."}
+            line: {type: integer, description: DSL errors, 1-based.}
+            col: {type: integer, description: DSL errors, 1-based byte column.}
+            request_id: {type: string}
+    Interval:
+      type: array
+      description: "[lo, hi]; null for an unbounded end."
+      items: {type: [number, "null"]}
+    RewardCheck:
+      type: object
+      required: [params, variables, audit]
+      properties:
+        params:
+          type: array
+          items:
+            type: object
+            required: [name, value]
+            properties:
+              name: {type: string}
+              value: {type: number}
+              range: {$ref: '#/components/schemas/Interval'}
+              line: {type: integer}
+              col: {type: integer}
+        variables: {type: array, items: {type: string}}
+        nodes: {type: integer}
+        instructions: {type: integer}
+        audit:
+          type: object
+          required: [range, in_lane, off_track, depends_on, warnings]
+          properties:
+            range: {$ref: '#/components/schemas/Interval'}
+            in_lane: {$ref: '#/components/schemas/Interval'}
+            off_track: {$ref: '#/components/schemas/Interval'}
+            depends_on: {type: array, items: {type: string}}
+            in_lane_depends_on: {type: array, items: {type: string}}
+            warnings:
+              type: array
+              items:
+                type: object
+                required: [code, message]
+                properties:
+                  code: {type: string, enum: [leaving-pays, negative-living, constant-in-lane, unused-param, unused-let, non-finite]}
+                  message: {type: string}
+                  line: {type: integer}
+                  col: {type: integer}
+    ValidateResult:
+      allOf:
+        - {$ref: '#/components/schemas/RewardCheck'}
+      type: object
+      required: [ok, params, variables, audit, overrides]
+      properties:
+        ok: {type: boolean}
+        overrides: {type: object}
+    RewardInput:
+      type: object
+      required: [name, source]
+      properties:
+        name: {type: string, maxLength: 64}
+        source: {type: string, description: The DSL text (≤ 16 KiB).}
+        params: {type: object, description: "Parameter overrides, name → number, inside the declared ranges.", additionalProperties: {type: number}}
+    Reward:
+      type: object
+      required: [id, name, source, params, created_at, spec]
+      properties:
+        id: {type: string}
+        name: {type: string}
+        source: {type: string}
+        params: {type: object}
+        created_at: {type: string, format: date-time}
+        spec: {$ref: '#/components/schemas/RewardCheck'}
+        links: {type: object}
+    RewardList:
+      type: object
+      required: [rewards, next_page_token]
+      properties:
+        rewards: {type: array, items: {$ref: '#/components/schemas/Reward'}}
+        next_page_token: {type: [string, "null"]}
+    JobRequest:
+      type: object
+      required: [kind]
+      description: |
+        Keys other than those below are refused (422 naming them). Defaults are filled in
+        and the complete config is stored with the job; an identical config of a succeeded
+        job is answered with that job (200, `cached: true`) unless `force: true`.
+        Caps: tracks.count ≤ 1000, rewards ≤ 16, mcts.iterations ≤ 20000, mcts.depth ≤ 1000,
+        env.max_steps ≤ 10000, dqn.steps ≤ 2000000, tune.budget ≤ 500, mpc tracks ≤ 100.
+      properties:
+        kind: {type: string, enum: [rank, train, mpc, tune]}
+        rewards:
+          type: array
+          description: Stored reward ids or inline specs. rank 1..16, train 1, tune 1, mpc 0..16 (the first is the objective of mpc.objective "reward").
+          items:
+            oneOf:
+              - {type: string}
+              - {$ref: '#/components/schemas/RewardInput'}
+        from_job: {type: string, description: "train only: a succeeded rank job; its winner is trained."}
+        env: {type: object, description: Environment config (docs/environment.md); every field optional.}
+        mcts: {type: object, description: "rank/tune: iterations, c, depth, gamma, seed, normalize, budget, sim_steps."}
+        dqn: {type: object, description: "train: DQN config (docs/dqn.md), e.g. steps, lr, hidden, seed."}
+        mpc: {type: object, description: "mpc: mode, horizon, objective, weights, solver options (docs/references.md)."}
+        tune: {type: object, description: "tune: budget, algorithm (bobyqa | direct-l)."}
+        tracks:
+          type: object
+          properties:
+            seed: {type: integer, minimum: 0}
+            count: {type: integer, minimum: 1}
+        adaptive: {type: boolean, description: "rank: successive elimination on paired differences."}
+        adaptive_round: {type: integer}
+        references: {type: boolean, description: "rank: also run hold and pure pursuit."}
+        force: {type: boolean, description: Run again even if an identical job succeeded.}
+    Job:
+      type: object
+      required: [id, kind, state, progress, eta_s, created_at, started_at, finished_at, attempts, cancel_requested, links]
+      properties:
+        id: {type: string}
+        kind: {type: string, enum: [rank, train, mpc, tune, test]}
+        state: {type: string, enum: [queued, running, succeeded, failed, cancelled]}
+        progress: {type: number, minimum: 0, maximum: 1}
+        eta_s: {type: [number, "null"], description: Estimated seconds left while running.}
+        created_at: {type: string, format: date-time}
+        started_at: {type: [string, "null"], format: date-time}
+        finished_at: {type: [string, "null"], format: date-time}
+        attempts: {type: integer, description: Times a worker claimed it (2 after a crash and re-run).}
+        cancel_requested: {type: boolean}
+        config: {type: object, description: The normalised config (absent in listings).}
+        result: {type: [object, "null"], description: "rank: ranking, references, adaptive, config, wall_s, sim_steps; train: reward, training, evaluation, model; mpc: tracks; tune: best, trace, … (absent in listings)."}
+        error: {type: [object, "null"], description: "{code, message, field?} of a failed or cancelled job (absent in listings)."}
+        cached: {type: boolean, description: Present and true when answered from an identical succeeded job.}
+        links: {type: object}
+    JobList:
+      type: object
+      required: [jobs, next_page_token]
+      properties:
+        jobs: {type: array, items: {$ref: '#/components/schemas/Job'}}
+        next_page_token: {type: [string, "null"]}
+    Artifact:
+      type: object
+      required: [id, name, kind, content_type, size, created_at, href]
+      properties:
+        id: {type: string}
+        name: {type: string}
+        kind: {type: string, enum: [model, trajectory, tree, report, curve]}
+        content_type: {type: string}
+        size: {type: integer}
+        created_at: {type: string, format: date-time}
+        href: {type: string}
+    ArtifactList:
+      type: object
+      required: [job_id, artifacts]
+      properties:
+        job_id: {type: string}
+        artifacts: {type: array, items: {$ref: '#/components/schemas/Artifact'}}
+    ActRequest:
+      type: object
+      required: [obs]
+      properties:
+        obs: {type: array, items: {type: number}, minItems: 10, maxItems: 10, description: "[|d|, psi, psi*1 … psi*8]"}
+    ActResult:
+      type: object
+      required: [q, action, model_id]
+      properties:
+        q: {type: array, items: {type: number}, description: "Q-values of actions 0:+0.1, 1:hold, 2:-0.1 rad."}
+        action: {type: integer, minimum: 0, maximum: 2}
+        model_id: {type: string}
+    Health:
+      type: object
+      required: [status, version, store]
+      properties:
+        status: {type: string, enum: [ok, degraded, shutting_down]}
+        version: {type: string}
+        store:
+          type: object
+          required: [backend, schema_version, ok]
+          properties:
+            backend: {type: string}
+            schema_version: {type: integer}
+            ok: {type: boolean}
+        kinds: {type: array, items: {type: string}}
+        workers: {type: integer}
+        auth: {type: boolean}
+paths:
+  /healthz:
+    get:
+      operationId: health
+      summary: Liveness and store health.
+      responses:
+        '200':
+          description: Serving.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Health'}
+              example: {status: ok, version: 0.1.0, store: {backend: sqlite, schema_version: 2, ok: true}, kinds: [mpc, rank, train, tune], workers: 1, auth: false}
+        '503': {$ref: '#/components/responses/Unavailable'}
+  /metrics:
+    get:
+      operationId: metrics
+      summary: Prometheus text exposition.
+      description: |
+        ra_http_requests_total{method,route,status}, ra_http_request_duration_seconds{method,route}
+        (histogram), ra_jobs{kind,state}, ra_job_queue_depth, ra_jobs_running_local,
+        ra_jobs_finished_total{kind,state}, ra_job_duration_seconds_sum/_count{kind},
+        ra_sim_steps_total, ra_up, ra_build_info.
+      responses:
+        '200':
+          description: Metrics.
+          content:
+            text/plain:
+              schema: {type: string}
+              example: "ra_job_queue_depth 0\n"
+  /v1/validate:
+    post:
+      operationId: validate
+      summary: Compile and audit a spec without storing it (CI lint).
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: object
+              required: [source]
+              properties:
+                source: {type: string}
+                params: {type: object, additionalProperties: {type: number}}
+                env: {type: object, description: Sets the audit's state box.}
+            example: {source: "off_track ? -1 : 1"}
+      responses:
+        '200':
+          description: The spec compiles; its parameters, variables and static audit.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/ValidateResult'}
+              example:
+                ok: true
+                overrides: {}
+                params: []
+                variables: [off_track]
+                nodes: 5
+                instructions: 1
+                audit:
+                  range: [-1.0, 1.0]
+                  in_lane: [1.0, 1.0]
+                  off_track: [-1.0, -1.0]
+                  depends_on: [off_track]
+                  in_lane_depends_on: []
+                  warnings:
+                    - {code: constant-in-lane, message: "the in-lane reward is constant (1): a sparse signal that only tells staying from leaving", line: 1, col: 1}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+        '422': {$ref: '#/components/responses/Invalid'}
+  /v1/rewards:
+    post:
+      operationId: createReward
+      summary: Validate, audit and store a spec.
+      security: [{bearer: []}]
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/RewardInput'}
+            example: {name: r5, source: "off_track ? -1 : 1"}
+      responses:
+        '201':
+          description: Stored (Location names it).
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Reward'}
+              example:
+                id: rwd_5a1c0e4b9d2f3a71
+                name: r5
+                source: "off_track ? -1 : 1"
+                params: {}
+                created_at: "2026-12-12T10:59:44.070Z"
+                spec: {params: [], variables: [off_track], nodes: 5, instructions: 1, audit: {range: [-1.0, 1.0], in_lane: [1.0, 1.0], off_track: [-1.0, -1.0], depends_on: [off_track], in_lane_depends_on: [], warnings: []}}
+                links: {self: /v1/rewards/rwd_5a1c0e4b9d2f3a71}
+        '200':
+          description: The same name and source were already stored; the existing record.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Reward'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '409': {$ref: '#/components/responses/Conflict'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+        '422': {$ref: '#/components/responses/Invalid'}
+    get:
+      operationId: listRewards
+      summary: Stored specs, oldest first.
+      parameters:
+        - {$ref: '#/components/parameters/Limit'}
+        - {$ref: '#/components/parameters/PageToken'}
+      responses:
+        '200':
+          description: A page.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/RewardList'}
+              example: {rewards: [], next_page_token: null}
+        '400': {$ref: '#/components/responses/BadRequest'}
+  /v1/rewards/{id}:
+    parameters:
+      - {$ref: '#/components/parameters/Id'}
+    get:
+      operationId: getReward
+      summary: One stored spec.
+      responses:
+        '200':
+          description: The spec.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Reward'}
+        '404': {$ref: '#/components/responses/NotFound'}
+    delete:
+      operationId: deleteReward
+      summary: Delete a spec (409 while a queued or running job uses it).
+      security: [{bearer: []}]
+      responses:
+        '200':
+          description: Deleted.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [id, deleted]
+                properties:
+                  id: {type: string}
+                  deleted: {type: boolean}
+              example: {id: rwd_5a1c0e4b9d2f3a71, deleted: true}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/Conflict'}
+  /v1/jobs:
+    post:
+      operationId: submitJob
+      summary: Queue a rank, train, mpc or tune job.
+      security: [{bearer: []}]
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/JobRequest'}
+            example: {kind: rank, rewards: [rwd_5a1c0e4b9d2f3a71, {name: keep, source: "1 - abs(d)"}], tracks: {seed: 0, count: 5}, mcts: {iterations: 20}, env: {max_steps: 200}}
+      responses:
+        '202':
+          description: Queued (Location names it).
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Job'}
+              example: {id: job_53647c0b6d99e52c, kind: rank, state: queued, progress: 0, eta_s: null, created_at: "2026-12-12T11:30:43.431Z", started_at: null, finished_at: null, attempts: 0, cancel_requested: false, config: {kind: rank}, result: null, error: null, links: {self: /v1/jobs/job_53647c0b6d99e52c}}
+        '200':
+          description: An identical succeeded job (`cached` is true).
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Job'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '409': {$ref: '#/components/responses/Conflict'}
+        '413': {$ref: '#/components/responses/TooLarge'}
+        '422': {$ref: '#/components/responses/Invalid'}
+        '429': {$ref: '#/components/responses/QueueFull'}
+        '503': {$ref: '#/components/responses/Unavailable'}
+    get:
+      operationId: listJobs
+      summary: Jobs, newest first.
+      parameters:
+        - {name: state, in: query, schema: {type: string, enum: [queued, running, succeeded, failed, cancelled]}}
+        - {name: kind, in: query, schema: {type: string}}
+        - {$ref: '#/components/parameters/Limit'}
+        - {$ref: '#/components/parameters/PageToken'}
+      responses:
+        '200':
+          description: A page (jobs without config and result).
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/JobList'}
+              example: {jobs: [{id: job_53647c0b6d99e52c, kind: rank, state: running, progress: 0.4, eta_s: 3.2, created_at: "2026-12-12T11:30:43.431Z", started_at: "2026-12-12T11:30:43.437Z", finished_at: null, attempts: 1, cancel_requested: false, links: {self: /v1/jobs/job_53647c0b6d99e52c}}], next_page_token: null}
+        '400': {$ref: '#/components/responses/BadRequest'}
+  /v1/jobs/{id}:
+    parameters:
+      - {$ref: '#/components/parameters/Id'}
+    get:
+      operationId: getJob
+      summary: A job; `?wait=SECONDS` (≤ 60) long-polls until it ends or the time passes.
+      parameters:
+        - {name: wait, in: query, schema: {type: integer, minimum: 0, maximum: 60}}
+      responses:
+        '200':
+          description: The job.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Job'}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '404': {$ref: '#/components/responses/NotFound'}
+  /v1/jobs/{id}/cancel:
+    parameters:
+      - {$ref: '#/components/parameters/Id'}
+    post:
+      operationId: cancelJob
+      summary: Cancel a queued or running job (a running one stops within a second).
+      security: [{bearer: []}]
+      responses:
+        '200':
+          description: The job, normally in state cancelled.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Job'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/Conflict'}
+  /v1/jobs/{id}/artifacts:
+    parameters:
+      - {$ref: '#/components/parameters/Id'}
+    get:
+      operationId: listArtifacts
+      summary: "A job's artifacts: networks, trajectories (CSV/JSON), search trees, reports."
+      responses:
+        '200':
+          description: The list.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/ArtifactList'}
+              example: {job_id: job_c7fb73e055d657ba, artifacts: [{id: art_85a9d4d6bd4705ac, name: ranking.csv, kind: report, content_type: text/csv, size: 320, created_at: "2026-12-12T11:48:21.437Z", href: /v1/artifacts/art_85a9d4d6bd4705ac}]}
+        '404': {$ref: '#/components/responses/NotFound'}
+  /v1/artifacts/{id}:
+    parameters:
+      - {$ref: '#/components/parameters/Id'}
+    get:
+      operationId: getArtifact
+      summary: An artifact's bytes with its content type.
+      responses:
+        '200':
+          description: "The contents (application/json, text/csv, application/octet-stream for networks, …)."
+          content:
+            application/octet-stream:
+              schema: {type: string, format: binary}
+        '404': {$ref: '#/components/responses/NotFound'}
+  /v1/models/{id}/act:
+    parameters:
+      - name: id
+        in: path
+        required: true
+        description: A model artifact id or the id of the train job that produced it.
+        schema: {type: string}
+    post:
+      operationId: act
+      summary: Q-values and greedy action of a trained network for one observation.
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: '#/components/schemas/ActRequest'}
+            example: {obs: [0.1, 0.02, 0, 0, 0, 0, 0, 0, 0, 0]}
+      responses:
+        '200':
+          description: The network's answer.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/ActResult'}
+              example: {q: [2.846, 2.904, 2.822], action: 1, model_id: art_c5b53d53421ba3d0}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '422': {$ref: '#/components/responses/Invalid'}
+        '503': {$ref: '#/components/responses/Unavailable'}
