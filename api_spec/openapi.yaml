@@ -324,6 +324,8 @@ paths:
                 params: {type: object, additionalProperties: {type: number}}
                 env: {type: object, description: Sets the audit's state box.}
             example: {source: "off_track ? -1 : 1"}
+          text/plain:
+            schema: {type: string, description: "The spec itself (curl --data-binary @spec.rwd -H 'Content-Type: text/plain')."}
       responses:
         '200':
           description: The spec compiles; its parameters, variables and static audit.
@@ -353,12 +355,16 @@ paths:
       operationId: createReward
       summary: Validate, audit and store a spec.
       security: [{bearer: []}]
+      parameters:
+        - {name: name, in: query, description: The name, when the body is text/plain., schema: {type: string}}
       requestBody:
         required: true
         content:
           application/json:
             schema: {$ref: '#/components/schemas/RewardInput'}
             example: {name: r5, source: "off_track ? -1 : 1"}
+          text/plain:
+            schema: {type: string, description: "The spec itself; the name comes from ?name=."}
       responses:
         '201':
           description: Stored (Location names it).
@@ -520,6 +526,20 @@ paths:
             application/json:
               schema: {$ref: '#/components/schemas/ArtifactList'}
               example: {job_id: job_c7fb73e055d657ba, artifacts: [{id: art_85a9d4d6bd4705ac, name: ranking.csv, kind: report, content_type: text/csv, size: 320, created_at: "2026-12-12T11:48:21.437Z", href: /v1/artifacts/art_85a9d4d6bd4705ac}]}
+        '404': {$ref: '#/components/responses/NotFound'}
+  /v1/jobs/{id}/artifacts/{name}:
+    parameters:
+      - {$ref: '#/components/parameters/Id'}
+      - {name: name, in: path, required: true, description: "The artifact's file name (ranking.csv, model.radqn, …).", schema: {type: string}}
+    get:
+      operationId: getJobArtifact
+      summary: A job's artifact by file name, with its content type.
+      responses:
+        '200':
+          description: The contents.
+          content:
+            application/octet-stream:
+              schema: {type: string, format: binary}
         '404': {$ref: '#/components/responses/NotFound'}
   /v1/artifacts/{id}:
     parameters:

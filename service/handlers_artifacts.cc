@@ -25,8 +25,7 @@ HttpResponse ListArtifacts(ServiceContext& ctx, const HttpRequest& req) {
   return JsonResponse(200, {{"job_id", id}, {"artifacts", items}});
 }
 
-HttpResponse GetArtifact(ServiceContext& ctx, const HttpRequest& req) {
-  auto a = ctx.store.GetArtifact(req.Param("id"));
+HttpResponse ServeArtifact(Result<ArtifactRecord> a) {
   if (!a) return ErrorResponse(a.error());
   HttpResponse r;
   r.content_type = a->content_type;
@@ -36,10 +35,27 @@ HttpResponse GetArtifact(ServiceContext& ctx, const HttpRequest& req) {
   return r;
 }
 
+HttpResponse GetArtifact(ServiceContext& ctx, const HttpRequest& req) {
+  return ServeArtifact(ctx.store.GetArtifact(req.Param("id")));
+}
+
+// By file name within a job: /v1/jobs/{id}/artifacts/ranking.csv.
+HttpResponse GetJobArtifact(ServiceContext& ctx, const HttpRequest& req) {
+  const std::string id(req.Param("id"));
+  if (auto job = ctx.store.GetJob(id); !job) return ErrorResponse(job.error());
+  auto list = ctx.store.ListArtifacts(id);
+  if (!list) return ErrorResponse(list.error());
+  for (const auto& a : *list) {
+    if (a.name == req.Param("name")) return ServeArtifact(ctx.store.GetArtifact(a.id));
+  }
+  return ErrorResponse(404, "not_found", "job '" + id + "' has no artifact named '" + std::string(req.Param("name")) + "'");
+}
+
 }  // namespace
 
 void RegisterArtifactRoutes(Router& router, ServiceContext& ctx) {
   router.Add("GET", "/v1/jobs/{id}/artifacts", [&ctx](const HttpRequest& r) { return ListArtifacts(ctx, r); });
+  router.Add("GET", "/v1/jobs/{id}/artifacts/{name}", [&ctx](const HttpRequest& r) { return GetJobArtifact(ctx, r); });
   router.Add("GET", "/v1/artifacts/{id}", [&ctx](const HttpRequest& r) { return GetArtifact(ctx, r); });
   auto models = std::make_shared<ModelCache>(ctx.store);
   router.Add("POST", "/v1/models/{id}/act", [models](const HttpRequest& r) {

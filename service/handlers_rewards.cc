@@ -45,8 +45,22 @@ Result<CheckedReward> CheckBody(const nlohmann::json& body) {
   return CheckReward(body["source"].get<std::string>(), params, env);
 }
 
+// A text/plain body is the spec itself (`curl --data-binary @spec.rwd -H 'Content-Type:
+// text/plain'`), with the name from ?name= for POST /v1/rewards; JSON otherwise.
+bool IsPlainText(const HttpRequest& req) {
+  const auto type = req.Header("content-type");
+  return type && type->starts_with("text/plain");
+}
+
+Result<nlohmann::json> BodyOf(const HttpRequest& req) {
+  if (!IsPlainText(req)) return ParseJsonBody(req);
+  nlohmann::json j = {{"source", req.body}};
+  if (auto name = req.Query("name")) j["name"] = std::string(*name);
+  return j;
+}
+
 HttpResponse Validate(const HttpRequest& req) {
-  auto body = ParseJsonBody(req);
+  auto body = BodyOf(req);
   if (!body) return ErrorResponse(body.error());
   if (auto s = OnlyKeys(*body, {"source", "params", "env"}); !s) return ErrorResponse(s.error());
   auto checked = CheckBody(*body);
@@ -58,7 +72,7 @@ HttpResponse Validate(const HttpRequest& req) {
 }
 
 HttpResponse CreateReward(ServiceContext& ctx, const HttpRequest& req) {
-  auto body = ParseJsonBody(req);
+  auto body = BodyOf(req);
   if (!body) return ErrorResponse(body.error());
   if (auto s = OnlyKeys(*body, {"name", "source", "params"}); !s) return ErrorResponse(s.error());
   if (!body->contains("name") || !(*body)["name"].is_string() || (*body)["name"].get<std::string>().empty() ||

@@ -220,6 +220,15 @@ TEST(OpenApi, ServerResponsesSatisfyTheSpec) {
   Conforms(c.Get("/v1/jobs?limit=2"), "get", "/v1/jobs");
   Conforms(c.Get("/v1/jobs?state=nope"), "get", "/v1/jobs");
   Conforms(c.Get(("/v1/jobs/" + jid + "/artifacts").c_str()), "get", "/v1/jobs/{id}/artifacts");
+  auto by_name = c.Get(("/v1/jobs/" + jid + "/artifacts/out.txt").c_str());
+  ASSERT_TRUE(by_name);
+  EXPECT_EQ(by_name->status, 200);
+  EXPECT_EQ(by_name->body, "hello");
+  Conforms(c.Get(("/v1/jobs/" + jid + "/artifacts/none.csv").c_str()), "get", "/v1/jobs/{id}/artifacts/{name}");
+  Conforms(c.Post("/v1/validate", "1 +", "text/plain"), "post", "/v1/validate");
+  auto plain = c.Post("/v1/rewards?name=plain", auth, "off_track ? 0 : 1", "text/plain");
+  Conforms(plain, "post", "/v1/rewards");
+  EXPECT_EQ(plain->status, 201);
   Conforms(c.Post(("/v1/jobs/" + jid + "/cancel").c_str(), auth, "", kJson), "post", "/v1/jobs/{id}/cancel");
   const std::string slow = Json(c.Post("/v1/jobs", auth, R"({"kind":"test","duration_ms":5000})", kJson))["id"];
   Conforms(c.Post(("/v1/jobs/" + slow + "/cancel").c_str(), auth, "", kJson), "post", "/v1/jobs/{id}/cancel");

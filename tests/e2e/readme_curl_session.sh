@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Runs the README's curl session verbatim (the ```sh block between the curl-session
+# markers) against the built binary, on a free loopback port and a fresh store, and
+# checks what it printed. Usage: readme_curl_session.sh SOURCE_DIR REWARDAUDIT_BINARY
+set -euo pipefail
+src=$1
+bin=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+awk '/<!-- curl-session:begin -->/{on=1; next} /<!-- curl-session:end -->/{on=0} on' "$src/README.md" \
+  | awk '/^```sh$/{on=1; next} /^```$/{on=0} on' > "$work/session.sh"
+test -s "$work/session.sh" || { echo "no curl session found in README.md"; exit 1; }
+
+# A free port: one nothing answers on.
+port=""
+for _ in $(seq 50); do
+  p=$(( 20000 + RANDOM % 40000 ))
+  if ! (exec 3<>/dev/tcp/127.0.0.1/$p) 2>/dev/null; then port=$p; break; fi
+done
+test -n "$port" || { echo "no free port"; exit 1; }
+
+cd "$src"
+PORT=$port RA=$bin DB="$work/e2e.db" TOKEN=e2e-token timeout 600 bash -euo pipefail "$work/session.sh" \
+  | tee "$work/out.txt"
+
+fail() { echo "e2e: $1"; exit 1; }
+grep -q '"status":"ok"' "$work/out.txt" || fail "healthz did not answer ok"
+grep -q '"ok":true' "$work/out.txt" || fail "validate did not accept paper_r3"
+grep -q '"code":"dsl_error"' "$work/out.txt" || fail "validate did not report the DSL error"
+grep -q 'HTTP 400' "$work/out.txt" || fail "the DSL error was not a 400"
+test "$(grep -c '^paper_r[1-5]: HTTP 201' "$work/out.txt")" = 5 || fail "the five rewards were not all created"
+test "$(grep -c '"state":"succeeded"' "$work/out.txt")" = 2 || fail "rank and train did not both succeed"
+grep -q '^rank,name,mean_steps' "$work/out.txt" || fail "no ranking table"
+test "$(grep -c '^[1-5],"paper_r' "$work/out.txt")" = 5 || fail "the ranking does not have five rows"
+grep -q '"action":[0-2]' "$work/out.txt" || fail "act did not answer"
+grep -q '"q":\[' "$work/out.txt" || fail "act returned no Q-values"
+echo "e2e: README curl session passed"
