@@ -17,3 +17,11 @@ target_compile_definitions(bench_reward PRIVATE RA_SOURCE_DIR="${PROJECT_SOURCE_
 ra_add_bench(bench_mcts SOURCES bench_mcts.cc DEPS ra_mcts ra_reward)
 ra_add_bench(bench_mpc SOURCES bench_mpc.cc DEPS ra_baselines ra_solvers ra_sim)
 ra_add_bench(bench_dqn SOURCES bench_dqn.cc DEPS ra_dqn)
+
+# HTTP throughput with wrk (loopback only): `cmake --build build --target bench_http`,
+# or without CMake: bench/http_bench.sh [BINARY] [SECONDS] [THREADS] [CONNECTIONS].
+if(TARGET rewardaudit)
+  add_custom_target(bench_http
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/http_bench.sh $<TARGET_FILE:rewardaudit> 10 2 32
+    DEPENDS rewardaudit USES_TERMINAL)
+endif()
