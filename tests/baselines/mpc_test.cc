@@ -102,8 +102,11 @@ TEST(MpcTest, ImpossibleTrackIsInfeasibleNotACrash) {
   c.time_limit_s = 20;
   auto r = SolveMpc(MpcProblem{track, env, nullptr, {}}, c);
   ASSERT_TRUE(r.has_value());
+  // Under sanitizers (3-5x slower) the solver may hit the time limit first: still a
+  // result with its status, not a hang.
   EXPECT_TRUE(r->status == solvers::SolveStatus::kInfeasible ||
-              r->status == solvers::SolveStatus::kFailed)
+              r->status == solvers::SolveStatus::kFailed ||
+              (Sanitized() && r->status == solvers::SolveStatus::kTimeout))
       << solvers::SolveStatusName(r->status) << ": " << r->reason;
   EXPECT_FALSE(r->reason.empty());
   EXPECT_LT(r->wall_s, c.time_limit_s * 2 + 5);

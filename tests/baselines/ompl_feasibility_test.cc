@@ -9,6 +9,12 @@
 #include "baselines/ompl_feasibility.h"
 #include "sim/track.h"
 
+// The same suppression as tests/lsan.supp, built into this binary so a sanitizer run
+// needs no environment: OMPL 1.5.2's SST leaks its witness states (library bug).
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:ompl::control::SST::findClosestWitness\nleak:libompl.so\n";
+}
+
 namespace ra::baselines {
 namespace {
 
@@ -19,7 +25,7 @@ TEST(OmplFeasibilityTest, EasyTrackIsFeasibleAndPathStaysInLane) {
   c.distance = 60;
   c.time_limit_s = 3;
   const FeasibilityResult r = CheckFeasibility(track, env, c);
-  EXPECT_TRUE(r.feasible) << r.status << " reached " << r.reached_s << " tree " << r.tree_states << " it " << r.iterations << " t " << r.time_s;
+  EXPECT_TRUE(r.feasible) << r.status << ", reached " << r.reached_s << " m";
   ASSERT_FALSE(r.path.empty());
   EXPECT_GE(r.reached_s, c.distance);
   std::printf("first solution after %.3f s, %d tree states, %d iterations\n", r.time_s, r.tree_states, r.iterations);
