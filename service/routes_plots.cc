@@ -244,14 +244,17 @@ const nlohmann::json* MpcEntry(const nlohmann::json& result, std::optional<std::
   return &result;
 }
 
-Result<std::string> MpcPlot(const JobData& job, const HttpRequest& req) {
+// The mpc job's result holds one summary row per track; the trajectories are in its
+// mpc.json artifact ({"tracks":[{seed, trajectory, …}]}), read first.
+Result<std::string> MpcPlot(PlotState& st, const JobData& job, const HttpRequest& req) {
   std::optional<std::uint64_t> want;
   if (req.Query("seed") && !req.Query("seed")->empty()) {
     auto s = QuerySeed(req, "seed", 0);
     if (!s) return std::unexpected(s.error());
     want = *s;
   }
-  const nlohmann::json* entry = MpcEntry(job.result, want);
+  const std::optional<nlohmann::json> detail = ArtifactJson(st.ctx, job.record.id, "mpc.json");
+  const nlohmann::json* entry = MpcEntry(detail ? *detail : job.result, want);
   auto data = plots::MpcFromJson(*entry);
   if (!data) return std::unexpected(data.error());
   std::uint64_t seed = Seed0(job.config);
@@ -282,7 +285,7 @@ Result<std::string> Render(PlotState& st, const JobData& job, std::string_view n
   if (kind == "rank" && name == "trajectories") return TrajectoriesPlot(st, job, req);
   if (kind == "rank" && name == "tree") return TreePlot(st, job, req);
   if (kind == "train" && name == "curve") return CurvePlot(st, job);
-  if (kind == "mpc" && name == "mpc") return MpcPlot(job, req);
+  if (kind == "mpc" && name == "mpc") return MpcPlot(st, job, req);
   return std::unexpected(Err(ErrorKind::kNotFound, "no_such_plot",
                              "a " + kind + " job has no plot \"" + std::string(name) + "\" (it has: " +
                                  std::string(PlotsOf(kind)) + ")"));
