@@ -17,6 +17,12 @@ option(RA_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 # Our own code compiles warning-free with these; third-party headers are SYSTEM.
 set(RA_WARNINGS -Wall -Wextra -Wpedantic)
+# GCC 12 reports -Wrestrict and -Wmaybe-uninitialized inside libstdc++'s char_traits,
+# nlohmann::json and the AVX-512 intrinsics headers when they are inlined into our files
+# (known false positives, gone in GCC 13); they say nothing about our code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  list(APPEND RA_WARNINGS -Wno-restrict -Wno-maybe-uninitialized)
+endif()
 
 if(RA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

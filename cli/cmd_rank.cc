@@ -1,4 +1,5 @@
 // `rewardaudit rank FILE...`: order reward candidates with MCTS on shared seeded tracks.
+#include <charconv>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -13,9 +14,11 @@
 #include "cli/command_registry.h"
 #include "cli/env_options.h"
 #include "cli/progress_bar.h"
+#include "cli/rank_mpc.h"
 #include "cli/spec_files.h"
 #include "mcts/mcts_policy.h"
 #include "mcts/rank.h"
+#include "plots/svg_files.h"
 #include "sim/episode.h"
 
 namespace ra::cli {
@@ -31,12 +34,31 @@ struct RankArgs {
   std::optional<std::uint64_t> trace_seed;
   std::string trace_path;
   std::vector<std::string> tree_at;  // STEP FILE.json
+  std::string svg_dir;
+  int tree_step = -1;  // parsed from tree_at[0]
+  bool mpc = false;
 };
 
 std::string TableRow(const sim::PolicyStats& s, const std::string& rank, const std::string& sep) {
   return fmt::format("{:>4}  {:<18} {:>8.1f}  [{:>7.1f}, {:>7.1f}] {:>7.1f} {:>7.0f}%  {:>7.3f} {:>8.4f} {:>10.2f}  {}\n",
                      rank, s.name.substr(0, 18), s.mean_steps, s.ci95.lo, s.ci95.hi, s.median_steps,
                      100 * s.success_rate, s.mean_abs_d, s.mean_abs_psi, s.mean_return, sep);
+}
+
+void PrintMpc(const nlohmann::json& report_json) {
+  if (!report_json.contains("mpc_reference")) return;
+  std::printf("MPC upper bound (full-episode optimum per track, relaxed steering):\n");
+  for (const auto& row : report_json["ranking"]) {
+    if (!row.contains("mpc")) continue;
+    const auto& m = row["mpc"];
+    auto num = [&](const char* key) {
+      return m.contains(key) && m[key].is_number() ? fmt::format("{:.3f}", m[key].get<double>()) : std::string("n/a");
+    };
+    std::printf("%s", fmt::format("  {:<18} reference return {:>10}  fraction {:>6}  bound violations {}\n",
+                                  row["name"].get<std::string>().substr(0, 18), num("reference_mean_return"),
+                                  num("fraction"), m.value("bound_violations", 0))
+                          .c_str());
+  }
 }
 
 void PrintTable(const mcts::RankReport& report) {
@@ -69,39 +91,78 @@ void PrintTable(const mcts::RankReport& report) {
   }
 }
 
-// Re-runs each candidate on one seed with traces (and, if asked, the tree of one step).
-int WriteTraces(const RankArgs& args, const std::vector<LoadedSpec>& specs) {
-  const std::uint64_t seed = args.trace_seed.value_or(args.config.seed0);
-  const int capture_at = args.tree_at.empty() ? -1 : std::stoi(args.tree_at[0]);
-  std::string csv = "candidate,t,x,y,s,d,psi,delta,action,reward\n";
-  nlohmann::json trees = {{"seed", seed}, {"step", capture_at}, {"candidates", nlohmann::json::array()}};
+// Every candidate re-run on one seed with its trace (and, if asked, one decision's tree):
+// the episodes are deterministic, so these are the ranking's own episodes on that seed.
+struct SeedRun {
+  std::string name;
+  sim::EpisodeResult episode;
+  nlohmann::json tree;
+};
+
+std::vector<SeedRun> RunTraceSeed(const RankArgs& args, const std::vector<LoadedSpec>& specs,
+                                  std::uint64_t seed) {
+  const int capture_at = args.tree_step;
+  std::vector<SeedRun> runs;
   for (const LoadedSpec& spec : specs) {
     sim::LaneEnv env = sim::LaneEnv::ForSeed(seed, args.config.env, spec.reward);
     mcts::MctsPolicy policy(args.config.mcts, capture_at);
-    const sim::EpisodeResult r = sim::RunEpisode(env, policy, {.record_trace = true});
-    const std::string rows = sim::TraceToCsv(r.trace);
-    std::size_t pos = rows.find('\n') + 1;  // skip the header
-    while (pos < rows.size()) {
-      const std::size_t end = rows.find('\n', pos);
-      csv += spec.name + "," + rows.substr(pos, end - pos) + "\n";
-      pos = end + 1;
-    }
-    nlohmann::json tree = policy.captured_tree().value_or(nlohmann::json());
-    trees["candidates"].push_back({{"name", spec.name}, {"tree", tree}});
+    SeedRun run{spec.name, sim::RunEpisode(env, policy, {.record_trace = true}), nlohmann::json()};
+    if (policy.captured_tree()) run.tree = *policy.captured_tree();
+    runs.push_back(std::move(run));
   }
+  return runs;
+}
+
+Status WriteTraceFiles(const RankArgs& args, const std::vector<SeedRun>& runs, std::uint64_t seed) {
   if (!args.trace_path.empty()) {
-    if (auto w = WriteFile(args.trace_path, csv); !w) {
-      std::fprintf(stderr, "error: %s\n", w.error().message.c_str());
-      return kExitFailure;
+    std::string csv = "candidate,t,x,y,s,d,psi,delta,action,reward\n";
+    for (const SeedRun& run : runs) {
+      const std::string rows = sim::TraceToCsv(run.episode.trace);
+      std::size_t pos = rows.find('\n') + 1;  // skip the header
+      while (pos < rows.size()) {
+        const std::size_t end = rows.find('\n', pos);
+        csv += run.name + "," + rows.substr(pos, end - pos) + "\n";
+        pos = end + 1;
+      }
     }
+    if (auto w = WriteFile(args.trace_path, csv); !w) return w;
   }
   if (!args.tree_at.empty()) {
-    if (auto w = WriteFile(args.tree_at[1], trees.dump()); !w) {
-      std::fprintf(stderr, "error: %s\n", w.error().message.c_str());
-      return kExitFailure;
+    nlohmann::json trees = {{"seed", seed},
+                            {"step", args.tree_step},
+                            {"candidates", nlohmann::json::array()}};
+    for (const SeedRun& run : runs) trees["candidates"].push_back({{"name", run.name}, {"tree", run.tree}});
+    if (auto w = WriteFile(args.tree_at[1], trees.dump()); !w) return w;
+  }
+  return {};
+}
+
+// ranking.svg, trajectories.svg (trace seed, candidates in rank order) and, with
+// --tree-at, tree.svg of the best candidate's decision.
+Status WriteSvgs(const RankArgs& args, const mcts::RankReport& report,
+                 const nlohmann::json& report_json, const std::vector<SeedRun>& runs,
+                 std::uint64_t seed) {
+  const sim::Track track = sim::Track::Generate(seed, args.config.env);
+  plots::RankPictures pictures;
+  pictures.track = &track;
+  pictures.trajectories.seed = seed;
+  pictures.trajectories.lane_half_width = args.config.env.lane_half_width;
+  for (const mcts::RankedRow& row : report.ranking) {
+    for (const SeedRun& run : runs) {
+      if (run.name == row.stats.name) {
+        pictures.trajectories.paths.push_back(plots::PathFromTrace(run.name, run.episode.trace));
+      }
     }
   }
-  return kExitOk;
+  const SeedRun* best = nullptr;
+  for (const SeedRun& run : runs) {
+    if (run.name == report.ranking.front().stats.name) best = &run;
+  }
+  if (best != nullptr && !best->tree.is_null()) {
+    pictures.tree = &best->tree;
+    pictures.tree_caption = best->name + " · seed " + std::to_string(seed);
+  }
+  return plots::WriteRankSvgs(args.svg_dir, report_json, pictures);
 }
 
 int RunRank(RankArgs& args) {
@@ -120,9 +181,14 @@ int RunRank(RankArgs& args) {
     std::fprintf(stderr, "error: %s\n", v.error().message.c_str());
     return kExitUsage;
   }
-  if (!args.tree_at.empty() && args.tree_at.size() != 2) {
-    std::fprintf(stderr, "error: --tree-at takes STEP FILE.json\n");
-    return kExitUsage;
+  if (!args.tree_at.empty()) {
+    const std::string& step = args.tree_at[0];
+    const auto [end, ec] = std::from_chars(step.data(), step.data() + step.size(), args.tree_step);
+    if (args.tree_at.size() != 2 || ec != std::errc() || end != step.data() + step.size() ||
+        args.tree_step < 0) {
+      std::fprintf(stderr, "error: --tree-at takes STEP FILE.json with STEP a step index >= 0\n");
+      return kExitUsage;
+    }
   }
   auto specs = LoadSpecs(args.files);
   if (!specs) return kExitFailure;
@@ -137,13 +203,43 @@ int RunRank(RankArgs& args) {
     std::fprintf(stderr, "error: %s\n", report.error().message.c_str());
     return report.error().kind == ErrorKind::kInvalidArgument ? kExitUsage : kExitFailure;
   }
-  if (args.trace_seed || !args.trace_path.empty() || !args.tree_at.empty()) {
-    if (int rc = WriteTraces(args, *specs); rc != kExitOk) return rc;
+  nlohmann::json report_json = mcts::ToJson(*report);
+  if (args.mpc) {
+    std::vector<baselines::ReferenceCandidate> refs;
+    baselines::ReferenceOptions options;
+    for (const LoadedSpec& spec : *specs) {
+      // The reference needs the spec compiled with the MPC's smoothing of abs/min/max.
+      auto smoothed = reward::Compile(spec.reward->Source(), {},
+                                      reward::CompileOptions{options.config.smooth_epsilon});
+      if (!smoothed) {
+        std::fprintf(stderr, "%s\n", FormatSpecError(spec.path, smoothed.error()).c_str());
+        return kExitFailure;
+      }
+      refs.push_back({spec.name, std::make_shared<const reward::CompiledReward>(std::move(*smoothed))});
+    }
+    ProgressBar mpc_bar("mpc reference");
+    RunControl mpc_control;
+    mpc_control.on_progress = mpc_bar.Callback();
+    if (auto st = AttachMpcReference(report_json, *report, refs, options, mpc_control); !st) {
+      std::fprintf(stderr, "error: %s\n", st.error().message.c_str());
+      return kExitFailure;
+    }
+  }
+  if (args.trace_seed || !args.trace_path.empty() || !args.tree_at.empty() || !args.svg_dir.empty()) {
+    const std::uint64_t seed = args.trace_seed.value_or(args.config.seed0);
+    const std::vector<SeedRun> runs = RunTraceSeed(args, *specs, seed);
+    Status written = WriteTraceFiles(args, runs, seed);
+    if (written && !args.svg_dir.empty()) written = WriteSvgs(args, *report, report_json, runs, seed);
+    if (!written) {
+      std::fprintf(stderr, "error: %s\n", written.error().message.c_str());
+      return kExitFailure;
+    }
   }
   if (args.json) {
-    std::printf("%s\n", mcts::ToJson(*report).dump(2).c_str());
+    std::printf("%s\n", report_json.dump(2).c_str());
   } else {
     PrintTable(*report);
+    PrintMpc(report_json);
   }
   return kExitOk;
 }
@@ -168,6 +264,8 @@ CommandRegistrar reg("rank", [](CLI::App& app, CliContext& ctx) {
   sub->add_option("--trace-seed", a->trace_seed, "Seed whose trajectories --trace writes");
   sub->add_option("--trace", a->trace_path, "CSV of every candidate's trajectory on the trace seed");
   sub->add_option("--tree-at", a->tree_at, "STEP FILE.json: search trees at that decision")->expected(2);
+  sub->add_flag("--mpc", a->mpc, "Solve the Ipopt MPC upper bound on every track and attach it");
+  sub->add_option("--svg", a->svg_dir, "Write ranking.svg, trajectories.svg (and tree.svg) here");
   sub->add_flag("--json", a->json, "Machine-readable output");
   sub->callback([a, &ctx] { ctx.exit_code = RunRank(*a); });
 });

@@ -10,6 +10,7 @@
 #include "cli/cli_io.h"
 #include "cli/command_registry.h"
 #include "cli/env_options.h"
+#include "cli/spec_files.h"
 #include "sim/episode.h"
 
 namespace ra::cli {
@@ -20,6 +21,7 @@ struct SimulateArgs {
   std::string policy = "pure-pursuit";
   EnvOptions env;
   std::string trace_path;
+  std::string reward_path;
   bool json = false;
 };
 
@@ -34,7 +36,13 @@ int RunSimulate(const SimulateArgs& a) {
     std::fprintf(stderr, "error: %s\n", policy.error().message.c_str());
     return kExitUsage;
   }
-  sim::LaneEnv env = sim::LaneEnv::ForSeed(a.seed, *config);
+  std::shared_ptr<const reward::CompiledReward> reward;
+  if (!a.reward_path.empty()) {
+    auto spec = LoadSpec(a.reward_path);
+    if (!spec) return kExitFailure;
+    reward = spec->reward;
+  }
+  sim::LaneEnv env = sim::LaneEnv::ForSeed(a.seed, *config, reward);
   const sim::EpisodeResult r =
       sim::RunEpisode(env, **policy, {.record_trace = !a.trace_path.empty()});
   if (!a.trace_path.empty()) {
@@ -53,6 +61,10 @@ int RunSimulate(const SimulateArgs& a) {
                         {"mean_abs_d", r.mean_abs_d},
                         {"mean_abs_psi", r.mean_abs_psi},
                         {"env", sim::ToJson(*config)}};
+    if (reward) {
+      j["reward"] = SpecName(a.reward_path);
+      j["return"] = r.total_reward;
+    }
     std::printf("%s\n", j.dump(2).c_str());
   } else {
     std::printf("%s", fmt::format("seed {}  policy {}\n"
@@ -63,6 +75,9 @@ int RunSimulate(const SimulateArgs& a) {
                                   a.seed, a.policy, r.steps, config->max_steps,
                                   r.off_track ? "yes" : "no", r.mean_abs_d, r.mean_abs_psi)
                           .c_str());
+    if (reward) {
+      std::printf("%s", fmt::format("return       {:.4f}  ({})\n", r.total_reward, SpecName(a.reward_path)).c_str());
+    }
   }
   return kExitOk;
 }
@@ -75,6 +90,7 @@ CommandRegistrar reg("simulate", [](CLI::App& app, CliContext& ctx) {
       ->check(CLI::IsMember({"hold", "pure-pursuit", "random"}));
   args->env.Add(*sub);
   sub->add_option("--trace", args->trace_path, "Write the per-step trace as CSV");
+  sub->add_option("--reward", args->reward_path, "Score the episode with this reward spec (.rwd)");
   sub->add_flag("--json", args->json, "Machine-readable output");
   sub->callback([args, &ctx] { ctx.exit_code = RunSimulate(*args); });
 });

@@ -20,9 +20,12 @@ void UctPlanner::BeginEpisode(const sim::LaneEnv& env, std::uint64_t rng_seed) {
 void UctPlanner::PrepareRoot(const sim::EnvState& state) {
   // The kept subtree's root must be the state the real episode reached; the simulator is
   // deterministic, so anything else means a fresh tree.
-  const sim::EnvState& root = tree_.root().state;
-  const bool same = tree_valid_ && root.t == state.t && root.x == state.x && root.y == state.y &&
-                    root.theta == state.theta && root.delta == state.delta;
+  bool same = false;
+  if (tree_valid_) {  // an invalid tree may be empty: no root to look at
+    const sim::EnvState& root = tree_.root().state;
+    same = root.t == state.t && root.x == state.x && root.y == state.y &&
+           root.theta == state.theta && root.delta == state.delta;
+  }
   if (!same) {
     tree_.Reset(state);
     tree_valid_ = true;

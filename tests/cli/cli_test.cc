@@ -1,0 +1,129 @@
+// The command line as CI scripts use it: exit codes, JSON shapes, compiler-style errors.
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+struct Output {
+  int exit_code;
+  std::string out;  // stdout (stderr is merged when asked)
+};
+
+Output RunCli(const std::string& args, bool merge_stderr = false) {
+  const std::string cmd = std::string(RA_CLI) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+  FILE* pipe = popen(cmd.c_str(), "r");
+  EXPECT_NE(pipe, nullptr);
+  std::string out;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string Specs() { return std::string(RA_SOURCE_DIR) + "/reward/specs/"; }
+
+std::filesystem::path TempDir(const std::string& name) {
+  auto dir = std::filesystem::temp_directory_path() / ("ra_cli_test_" + name + "_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+TEST(Cli, SimulatePrintsTheDocumentedJson) {
+  const Output o = RunCli("simulate --seed 1 --policy pure-pursuit --json");
+  ASSERT_EQ(o.exit_code, 0);
+  const auto j = nlohmann::json::parse(o.out);
+  EXPECT_EQ(j["steps"], 1000);
+  EXPECT_EQ(j["off_track"], false);
+  for (const char* key : {"mean_abs_d", "mean_abs_psi", "env"}) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["env"]["speed"], 10.0);
+}
+
+TEST(Cli, SimulateWithARewardReportsItsReturn) {
+  const Output o = RunCli("simulate --seed 2 --policy pure-pursuit --max-steps 50 --reward " + Specs() + "paper_r4.rwd --json");
+  ASSERT_EQ(o.exit_code, 0);
+  const auto j = nlohmann::json::parse(o.out);
+  EXPECT_EQ(j["reward"], "paper_r4");
+  EXPECT_DOUBLE_EQ(j["return"].get<double>(), 50.0);  // R4 pays 1 per in-lane step
+}
+
+TEST(Cli, UsageAndConfigErrorsExitTwoAndNameTheField) {
+  EXPECT_EQ(RunCli("simulate").exit_code, 2);  // --seed is required
+  EXPECT_EQ(RunCli("simulate --seed 1 --policy teleport").exit_code, 2);
+  const Output speed = RunCli("simulate --seed 1 --speed -3", true);
+  EXPECT_EQ(speed.exit_code, 2);
+  EXPECT_NE(speed.out.find("env.speed"), std::string::npos) << speed.out;
+  const auto dir = TempDir("env");
+  std::ofstream(dir / "env.json") << R"({"speed": 10, "lane_widht": 2})";
+  const Output unknown = RunCli("simulate --seed 1 --env " + (dir / "env.json").string(), true);
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.out.find("env.lane_widht"), std::string::npos) << unknown.out;
+  std::ofstream(dir / "steps.json") << R"({"max_steps": 0})";
+  EXPECT_EQ(RunCli("simulate --seed 1 --env " + (dir / "steps.json").string()).exit_code, 2);
+  EXPECT_EQ(RunCli("--help").exit_code, 0);
+  EXPECT_EQ(RunCli("rank --help").exit_code, 0);
+}
+
+TEST(Cli, CheckPrintsOkOrCompilerStyleErrors) {
+  const Output ok = RunCli("check " + Specs() + "paper_r1.rwd " + Specs() + "paper_r5.rwd");
+  EXPECT_EQ(ok.exit_code, 0);
+  EXPECT_NE(ok.out.find("paper_r1.rwd: ok"), std::string::npos) << ok.out;
+  const auto dir = TempDir("check");
+  const std::string bad = (dir / "bad.rwd").string();
+  std::ofstream(bad) << "# comment\nlet a = 1;\nphi + a\n";
+  const Output err = RunCli("check " + bad, true);
+  EXPECT_EQ(err.exit_code, 1);
+  EXPECT_NE(err.out.find(bad + ":3:1: error:"), std::string::npos) << err.out;
+}
+
+TEST(Cli, RankPrintsRankedRowsReferencesAndWritesPictures) {
+  const auto dir = TempDir("rank");
+  const Output o = RunCli("rank " + Specs() + "paper_r1.rwd " + Specs() + "paper_r4.rwd " + Specs() +
+                       "paper_r5.rwd --tracks 2 --iterations 20 --max-steps 60 --json --svg " +
+                       (dir / "svg").string() + " --trace " + (dir / "t.csv").string() +
+                       " --tree-at 5 " + (dir / "tree.json").string());
+  ASSERT_EQ(o.exit_code, 0);
+  const auto j = nlohmann::json::parse(o.out);
+  ASSERT_EQ(j["ranking"].size(), 3u);
+  ASSERT_EQ(j["references"].size(), 2u);
+  for (const char* key : {"name", "rank", "mean_steps", "ci95", "median_steps", "success_rate",
+                          "mean_abs_d", "mean_abs_psi", "mean_return", "episodes", "sim_steps",
+                          "wall_s", "separated_from_next"}) {
+    EXPECT_TRUE(j["ranking"][0].contains(key)) << key;
+  }
+  EXPECT_EQ(j["ranking"][0]["rank"], 1);
+  EXPECT_TRUE(j.contains("config"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "svg" / "ranking.svg"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "svg" / "trajectories.svg"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "svg" / "tree.svg"));
+  const auto tree = nlohmann::json::parse(std::ifstream(dir / "tree.json"));
+  EXPECT_EQ(tree["candidates"].size(), 3u);
+  EXPECT_FALSE(tree["candidates"][0]["tree"]["nodes"].empty());
+  std::ifstream csv(dir / "t.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "candidate,t,x,y,s,d,psi,delta,action,reward");
+}
+
+TEST(Cli, RankRejectsBadSpecsAndBudgets) {
+  const auto dir = TempDir("rankbad");
+  const std::string bad = (dir / "bad.rwd").string();
+  std::ofstream(bad) << "off_track ? 1 :\n";
+  const Output err = RunCli("rank " + bad + " --tracks 1", true);
+  EXPECT_EQ(err.exit_code, 1);
+  EXPECT_NE(err.out.find(bad + ":"), std::string::npos);
+  EXPECT_EQ(RunCli("rank " + Specs() + "paper_r1.rwd --tracks 0").exit_code, 2);
+  EXPECT_EQ(RunCli("rank " + Specs() + "paper_r1.rwd --iterations 0").exit_code, 2);
+  EXPECT_EQ(RunCli("rank " + Specs() + "paper_r1.rwd --c nan").exit_code, 2);
+  EXPECT_EQ(RunCli("rank " + Specs() + "paper_r1.rwd --tree-at x y.json").exit_code, 2);
+}
+
+}  // namespace
