@@ -280,6 +280,52 @@ components:
         workers: {type: integer}
         auth: {type: boolean}
 paths:
+  /:
+    get:
+      operationId: getDashboard
+      summary: The dashboard page (HTML, CSS and JavaScript embedded in the binary).
+      responses:
+        '200':
+          description: The page.
+          content:
+            text/html:
+              schema: {type: string}
+  /assets/{name}:
+    parameters:
+      - {name: name, in: path, required: true, description: "app.js or style.css.", schema: {type: string}}
+    get:
+      operationId: getDashboardAsset
+      summary: The dashboard's script and stylesheet.
+      responses:
+        '200':
+          description: The asset.
+          content:
+            text/javascript:
+              schema: {type: string}
+            text/css:
+              schema: {type: string}
+        '404': {$ref: '#/components/responses/NotFound'}
+  /v1/jobs/{id}/plots/{name}.svg:
+    parameters:
+      - {$ref: '#/components/parameters/Id'}
+      - {name: name, in: path, required: true, description: "ranking, trajectories, tree (rank jobs); curve (train jobs); mpc (mpc jobs).", schema: {type: string}}
+      - {name: seed, in: query, required: false, description: "Track seed (trajectories, tree, mpc); must be one of the job's tracks.", schema: {type: integer}}
+      - {name: step, in: query, required: false, description: "Decision step of the tree plot.", schema: {type: integer}}
+      - {name: candidate, in: query, required: false, description: "Candidate whose tree is drawn (default: the winner).", schema: {type: string}}
+    get:
+      operationId: getJobPlot
+      summary: A plot of a finished job, rendered as SVG by the server.
+      responses:
+        '200':
+          description: The plot (800×500).
+          content:
+            image/svg+xml:
+              schema: {type: string}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/Conflict'}
+        '422': {$ref: '#/components/responses/Invalid'}
+        '503': {$ref: '#/components/responses/Unavailable'}
   /healthz:
     get:
       operationId: health

@@ -2,12 +2,14 @@
 # only in store/. Engine libraries are linked when their targets exist; each job kind's
 # runner is compiled in only then (RA_HAVE_<ENGINE> definitions), so the service builds
 # while an engine is still being written.
+add_subdirectory(dashboard)
 file(GLOB RA_SERVICE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/*.cc ${CMAKE_CURRENT_SOURCE_DIR}/store/*.cc)
 ra_add_library(ra_service
   SOURCES ${RA_SERVICE_SOURCES}
   DEPS ra_sim ra_reward ra_common PkgConfig::HTTPLIB SQLite::SQLite3
-       nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt Threads::Threads)
+       nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt Threads::Threads
+       ra_plots ra_dashboard)
 set(RA_SERVICE_ENGINES "mcts;dqn;baselines;solvers" CACHE STRING
   "Engines the service links when their targets exist (narrow it to build the service while an engine is broken)")
 foreach(engine IN LISTS RA_SERVICE_ENGINES)

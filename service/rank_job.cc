@@ -3,6 +3,7 @@
 // first evaluation track, and the winner's search tree at its first decision.
 #if RA_HAVE_MCTS
 
+#include "baselines/reference_policies.h"
 #include <memory>
 
 #include <fmt/format.h>
@@ -61,7 +62,7 @@ class RankKind final : public JobKind {
       if (!compiled) return std::unexpected(compiled.error());
       candidates.push_back({entry.at("name").get<std::string>(), *compiled});
     }
-    auto report = mcts::Rank(candidates, *config, ctx.control);
+    auto report = mcts::Rank(candidates, *config, ctx.control, baselines::StandardReferences());
     if (!report) return std::unexpected(report.error());
     JobOutput out;
     out.result = mcts::ToJson(*report, false);

@@ -1,3 +1,4 @@
+#include "service/routes_ui.h"
 #include "service/handlers.h"
 
 namespace ra::service {
@@ -7,6 +8,7 @@ void RegisterAllRoutes(Router& router, ServiceContext& ctx) {
   RegisterRewardRoutes(router, ctx);
   RegisterJobRoutes(router, ctx);
   RegisterArtifactRoutes(router, ctx);
+  RegisterUiRoutes(router, ctx);
 }
 
 }  // namespace ra::service
