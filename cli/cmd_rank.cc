@@ -39,10 +39,13 @@ struct RankArgs {
   bool mpc = false;
 };
 
-std::string TableRow(const sim::PolicyStats& s, const std::string& rank, const std::string& sep) {
-  return fmt::format("{:>4}  {:<18} {:>8.1f}  [{:>7.1f}, {:>7.1f}] {:>7.1f} {:>7.0f}%  {:>7.3f} {:>8.4f} {:>10.2f}  {}\n",
+// References are scored by no candidate's reward, so their return column is "-".
+std::string TableRow(const sim::PolicyStats& s, const std::string& rank, const std::string& sep,
+                     bool scored = true) {
+  const std::string ret = scored ? fmt::format("{:.2f}", s.mean_return) : "-";
+  return fmt::format("{:>4}  {:<18} {:>8.1f}  [{:>7.1f}, {:>7.1f}] {:>7.1f} {:>7.0f}%  {:>7.3f} {:>8.4f} {:>10}  {}\n",
                      rank, s.name.substr(0, 18), s.mean_steps, s.ci95.lo, s.ci95.hi, s.median_steps,
-                     100 * s.success_rate, s.mean_abs_d, s.mean_abs_psi, s.mean_return, sep);
+                     100 * s.success_rate, s.mean_abs_d, s.mean_abs_psi, ret, sep);
 }
 
 void PrintMpc(const nlohmann::json& report_json) {
@@ -74,7 +77,7 @@ void PrintTable(const mcts::RankReport& report) {
   if (!report.references.empty()) {
     std::printf("references (same tracks, not ranked):\n");
     for (const sim::PolicyStats& s : report.references) {
-      std::printf("%s", TableRow(s, "-", "").c_str());
+      std::printf("%s", TableRow(s, "-", "", /*scored=*/false).c_str());
     }
   }
   const auto& a = report.adaptive;
