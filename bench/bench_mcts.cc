@@ -1,5 +1,6 @@
 // MCTS throughput: iterations and simulator steps per second during search, clone per
-// node against replay from the root, on one core and on all (the ranking's episodes).
+// node against replay from the root, on one core and on all (the ranking's episodes), and
+// the CPU seconds of one whole SPEC-default ranking episode.
 #include <memory>
 
 #include <benchmark/benchmark.h>
@@ -53,6 +54,34 @@ void BM_RankEpisodes(benchmark::State& state) {
   state.counters["iterations_per_s"] = benchmark::Counter(static_cast<double>(decisions * config.mcts.iterations), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RankEpisodes)->Arg(1)->Arg(2)->ArgNames({"threads"})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The real workload: one whole ranking episode of paper_r3 at the SPEC defaults (1000
+// decisions of K = 200, H = 30, fresh tree each decision) on one thread, as `rank` runs
+// it. CPU seconds per episode is the figure the ranking's cost is quoted in; with
+// reuse=1 the kept subtree is measured too.
+void BM_RankingEpisode(benchmark::State& state) {
+  ra::mcts::RankConfig config;
+  config.tracks = 1;
+  config.threads = 1;
+  config.references = false;
+  config.mcts.reuse = state.range(0) != 0;
+  std::vector<ra::mcts::Candidate> candidates = {{"paper_r3", PaperR3()}};
+  std::int64_t steps = 0, iterations = 0, episodes = 0;
+  double cpu = 0;
+  std::uint64_t seed = 0;
+  for (auto _ : state) {
+    config.seed0 = seed++ % 8;  // a few tracks, so one easy track does not decide the figure
+    auto report = ra::mcts::Rank(candidates, config);
+    steps += report->sim_steps;
+    cpu += report->candidate_cpu_s;
+    iterations += static_cast<std::int64_t>(report->ranking[0].stats.mean_steps) * config.mcts.iterations;
+    ++episodes;
+  }
+  state.counters["cpu_s_per_episode"] = cpu / static_cast<double>(episodes);
+  state.counters["iterations_per_s"] = benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kIsRate);
+  state.counters["sim_steps_per_episode"] = static_cast<double>(steps) / static_cast<double>(episodes);
+}
+BENCHMARK(BM_RankingEpisode)->Arg(0)->Arg(1)->ArgNames({"reuse"})->Unit(benchmark::kMillisecond)->Iterations(8);
 
 }  // namespace
 

@@ -11,6 +11,7 @@
 
 #include "baselines/reference_policies.h"
 #include "cli/cli_io.h"
+#include "common/cpu_time.h"
 #include "cli/command_registry.h"
 #include "cli/env_options.h"
 #include "cli/progress_bar.h"
@@ -64,7 +65,14 @@ void PrintMpc(const nlohmann::json& report_json) {
   }
 }
 
-void PrintTable(const mcts::RankReport& report) {
+// What the ranking itself cost, measured around mcts::Rank (traces, SVGs and the MPC
+// bound come after and are not included).
+struct Timing {
+  double wall_s = 0;
+  double cpu_s = 0;  // process CPU time, all threads
+};
+
+void PrintTable(const mcts::RankReport& report, const Timing& timing) {
   std::printf("%s", fmt::format("{:>4}  {:<18} {:>8}  {:>18} {:>7} {:>8}  {:>7} {:>8} {:>10}  {}\n",
                                 "rank", "candidate", "steps", "95% CI", "median", "success",
                                 "mean|d|", "mean|psi|", "return", "vs next")
@@ -83,10 +91,19 @@ void PrintTable(const mcts::RankReport& report) {
       std::printf("%s", TableRow(s, "-", "", /*scored=*/false).c_str());
     }
   }
+  if (!report.failed.empty()) {
+    std::printf("not ranked (the planner cannot use a reward that is not finite):\n");
+    for (const mcts::FailedCandidate& f : report.failed) {
+      std::printf("%s", fmt::format("   -  {:<18} FAILED non_finite_reward: {}\n", f.name.substr(0, 18),
+                                    mcts::ToJson(f.error, f.track_seed)["message"].get<std::string>())
+                            .c_str());
+    }
+  }
   const auto& a = report.adaptive;
-  std::printf("%s", fmt::format("{} tracks from seed {}, {:.1f} s wall, {} simulator steps\n",
-                                report.config.tracks, report.config.seed0, report.wall_s,
-                                report.sim_steps)
+  std::printf("%s", fmt::format("{} tracks from seed {}, ranking {:.1f} s wall ({:.1f} CPU-s), "
+                                "{} simulator steps\n",
+                                report.config.tracks, report.config.seed0, timing.wall_s,
+                                timing.cpu_s, report.sim_steps)
                         .c_str());
   if (a.enabled) {
     std::printf("%s", fmt::format("adaptive: {} of {} candidate episodes run ({} saved), "
@@ -217,7 +234,9 @@ int RunRank(RankArgs& args) {
   ProgressBar bar("ranking");
   RunControl control;
   control.on_progress = bar.Callback();
+  const double cpu0 = ProcessCpuSeconds();
   auto report = mcts::Rank(candidates, args.config, control, baselines::StandardReferences());
+  const Timing timing{report ? report->wall_s : 0.0, ProcessCpuSeconds() - cpu0};
   if (!report) {
     std::fprintf(stderr, "error: %s\n", report.error().message.c_str());
     return report.error().kind == ErrorKind::kInvalidArgument ? kExitUsage : kExitFailure;
@@ -257,10 +276,14 @@ int RunRank(RankArgs& args) {
   if (args.json) {
     std::printf("%s\n", report_json.dump(2).c_str());
   } else {
-    PrintTable(*report);
+    PrintTable(*report, timing);
     PrintMpc(report_json);
   }
-  return kExitOk;
+  for (const mcts::FailedCandidate& f : report->failed) {
+    std::fprintf(stderr, "error: %s: %s\n", f.name.c_str(),
+                 mcts::ToJson(f.error, f.track_seed)["message"].get<std::string>().c_str());
+  }
+  return report->failed.empty() ? kExitOk : kExitFailure;
 }
 
 CommandRegistrar reg("rank", [](CLI::App& app, CliContext& ctx) {
@@ -271,7 +294,8 @@ CommandRegistrar reg("rank", [](CLI::App& app, CliContext& ctx) {
   sub->add_option("--seed", a->config.seed0, "First evaluation track seed s0");
   sub->add_option("--iterations", a->config.mcts.iterations, "MCTS iterations per decision K");
   sub->add_option("--budget-steps", a->budget_steps, "Per-decision budget in simulator steps instead");
-  sub->add_option("--depth", a->config.mcts.depth, "Rollout depth H");
+  sub->add_option("--depth", a->config.mcts.depth, "Planning horizon H: tree depth + rollout, steps");
+  sub->add_flag("--reuse", a->config.mcts.reuse, "Keep the played subtree for the next decision");
   sub->add_option("--c", a->config.mcts.c, "Exploration constant c");
   sub->add_option("--gamma", a->config.mcts.gamma, "Discount factor");
   sub->add_option("--rollout-seed", a->config.mcts.seed, "Seed of the rollout RNG");

@@ -15,8 +15,9 @@ Status MctsConfig::Validate() const {
   if (!std::isfinite(c) || c < 0 || c > 1000) {
     return FieldError("mcts.c", "must be a finite number in [0, 1000]");
   }
-  if (depth < 0 || depth > kMaxDepth) {
-    return FieldError("mcts.depth", "must be in [0, " + std::to_string(kMaxDepth) + "]");
+  if (depth < 1 || depth > kMaxDepth) {
+    return FieldError("mcts.depth", "must be in [1, " + std::to_string(kMaxDepth) + "], got " +
+                                        std::to_string(depth));
   }
   if (!std::isfinite(gamma) || gamma <= 0 || gamma > 1) {
     return FieldError("mcts.gamma", "must be in (0, 1]");
@@ -36,7 +37,8 @@ nlohmann::json ToJson(const MctsConfig& c) {
           {"seed", c.seed},
           {"normalize", c.normalize},
           {"budget", c.budget == BudgetKind::kIterations ? "iterations" : "sim_steps"},
-          {"sim_steps", c.sim_steps}};
+          {"sim_steps", c.sim_steps},
+          {"reuse", c.reuse}};
 }
 
 Result<MctsConfig> MctsConfigFromJson(const nlohmann::json& j, const MctsConfig& base) {
@@ -51,6 +53,7 @@ Result<MctsConfig> MctsConfigFromJson(const nlohmann::json& j, const MctsConfig&
   if (s) s = r.Bool("normalize", c.normalize);
   if (s) s = r.String("budget", budget);
   if (s) s = r.Integer("sim_steps", c.sim_steps);
+  if (s) s = r.Bool("reuse", c.reuse);
   if (s) s = r.RejectUnknown();
   if (!s) return std::unexpected(s.error());
   if (budget == "iterations") {

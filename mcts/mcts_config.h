@@ -16,18 +16,19 @@ enum class BudgetKind {
 };
 
 inline constexpr int kMaxIterations = 100000;       // cap on iterations per decision
-inline constexpr int kMaxDepth = 1000;              // cap on the rollout depth
+inline constexpr int kMaxDepth = 1000;              // cap on the planning horizon H
 inline constexpr std::int64_t kMaxSimStepsPerDecision = 10000000;
 
 struct MctsConfig {
   int iterations = 200;          // K: search iterations per decision
   double c = 0.7071;             // exploration constant of 2·c·sqrt(2 ln N / n)
-  int depth = 30;                // H: rollout depth, steps
+  int depth = 30;                // H: planning horizon from the decision (tree + rollout), steps
   double gamma = 0.99;           // discount of rewards along a simulation
   std::uint64_t seed = 0;        // rollout RNG seed (mixed with the track seed per episode)
   bool normalize = false;        // rescale backed-up returns by the tree's running min/max
   BudgetKind budget = BudgetKind::kIterations;
   std::int64_t sim_steps = 6000; // simulator steps per decision when budget = sim_steps
+  bool reuse = false;            // keep the played child's subtree for the next decision
 
   Status Validate() const;
 };

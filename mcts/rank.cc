@@ -7,6 +7,7 @@
 #include <numeric>
 #include <set>
 
+#include "common/cpu_time.h"
 #include "common/parallel.h"
 #include "common/stats.h"
 #include "mcts/mcts_policy.h"
@@ -23,9 +24,12 @@ double Seconds(Clock::time_point since) {
 // One candidate's episodes, filled in seed order (slot i = seed0 + i).
 struct CandidateRun {
   std::vector<sim::EpisodeResult> episodes;
+  std::vector<std::optional<NonFiniteReward>> failures;  // per episode
   std::vector<double> wall;  // per episode, s
+  std::vector<double> cpu;   // per episode, thread CPU s
   int done = 0;              // episodes [0, done) are filled
   bool active = true;        // adaptive mode: still spending episodes
+  bool failed = false;       // some episode met a non-finite reward: not ranked
 };
 
 struct Job {
@@ -41,9 +45,16 @@ class Ranker {
     const int refs = config.references ? static_cast<int>(references.size()) : 0;
     planned_ = (static_cast<int>(candidates.size()) + refs) * config.tracks;
     runs_.resize(candidates.size());
+    // Lowest failed episode per candidate: later episodes of a failed candidate are
+    // skipped. The lowest failure itself always runs (nothing below it failed), so the
+    // reported failure does not depend on the thread count.
+    first_failure_ = std::vector<std::atomic<int>>(candidates.size());
+    for (auto& f : first_failure_) f.store(config.tracks);
     for (CandidateRun& r : runs_) {
+      r.failures.resize(static_cast<std::size_t>(config.tracks));
       r.episodes.resize(static_cast<std::size_t>(config.tracks));
       r.wall.resize(static_cast<std::size_t>(config.tracks));
+      r.cpu.resize(static_cast<std::size_t>(config.tracks));
     }
   }
 
@@ -64,7 +75,9 @@ class Ranker {
   const RankConfig& config_;
   const RunControl& control_;
   const std::vector<sim::NamedPolicy>& references_;
+  void MarkFailures();
   std::vector<CandidateRun> runs_;
+  std::vector<std::atomic<int>> first_failure_;
   int planned_ = 0;
   std::atomic<int> finished_{0};
 };
@@ -73,16 +86,29 @@ void Ranker::RunJobs(const std::vector<Job>& jobs) {
   ParallelFor(jobs.size(), config_.threads, [&](std::size_t j) {
     if (control_.Cancelled()) return;
     const Job job = jobs[j];
+    std::atomic<int>& first_failure = first_failure_[static_cast<std::size_t>(job.candidate)];
+    if (first_failure.load() < job.episode) {
+      Tick();
+      return;
+    }
     const Candidate& cand = candidates_[static_cast<std::size_t>(job.candidate)];
     const auto start = Clock::now();
+    const double cpu_start = ThreadCpuSeconds();
     sim::LaneEnv env = sim::LaneEnv::ForSeed(config_.seed0 + static_cast<std::uint64_t>(job.episode),
                                              config_.env, cand.reward);
-    MctsPolicy policy(config_.mcts);
+    MctsPolicy policy(config_.mcts, -1, control_.cancel);
     sim::EpisodeResult r = sim::RunEpisode(env, policy);
     r.sim_steps += policy.planning_steps();
     CandidateRun& run = runs_[static_cast<std::size_t>(job.candidate)];
+    if (policy.failure()) {
+      run.failures[static_cast<std::size_t>(job.episode)] = *policy.failure();
+      int seen = first_failure.load();
+      while (job.episode < seen && !first_failure.compare_exchange_weak(seen, job.episode)) {
+      }
+    }
     run.episodes[static_cast<std::size_t>(job.episode)] = std::move(r);
     run.wall[static_cast<std::size_t>(job.episode)] = Seconds(start);
+    run.cpu[static_cast<std::size_t>(job.episode)] = ThreadCpuSeconds() - cpu_start;
     Tick();
   });
 }
@@ -122,13 +148,14 @@ std::vector<int> Ranker::Order() const {
   // the seeds both ran.
   const int k = static_cast<int>(candidates_.size());
   std::vector<int> wins(static_cast<std::size_t>(k), 0);
+  std::vector<int> order;
   for (int a = 0; a < k; ++a) {
+    if (runs_[static_cast<std::size_t>(a)].failed) continue;
+    order.push_back(a);
     for (int b = 0; b < k; ++b) {
-      if (a != b && Better(a, b)) ++wins[static_cast<std::size_t>(a)];
+      if (a != b && !runs_[static_cast<std::size_t>(b)].failed && Better(a, b)) ++wins[static_cast<std::size_t>(a)];
     }
   }
-  std::vector<int> order(static_cast<std::size_t>(k));
-  std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
     if (wins[static_cast<std::size_t>(a)] != wins[static_cast<std::size_t>(b)]) {
       return wins[static_cast<std::size_t>(a)] > wins[static_cast<std::size_t>(b)];
@@ -155,7 +182,7 @@ bool IntervalExcludesZero(const std::vector<double>& diff, double quantile, bool
 bool Ranker::Settled(int k, double quantile) const {
   const CandidateRun& rk = runs_[static_cast<std::size_t>(k)];
   for (std::size_t j = 0; j < runs_.size(); ++j) {
-    if (static_cast<int>(j) == k) continue;
+    if (static_cast<int>(j) == k || runs_[j].failed) continue;
     const CandidateRun& rj = runs_[j];
     const int common = std::min(rk.done, rj.done);
     if (common < 2 * config_.adaptive_round) return false;
@@ -190,6 +217,7 @@ void Ranker::RunAdaptive() {
     for (CandidateRun& r : runs_) {
       if (r.active) r.done = end;
     }
+    MarkFailures();
     if (end == config_.tracks) break;
     const double df_quantile = TUpperQuantile(alpha / 2, std::max(1, end - 1));
     std::vector<int> settle;
@@ -197,6 +225,15 @@ void Ranker::RunAdaptive() {
       if (runs_[static_cast<std::size_t>(c)].active && Settled(c, df_quantile)) settle.push_back(c);
     }
     for (int c : settle) runs_[static_cast<std::size_t>(c)].active = false;
+  }
+}
+
+void Ranker::MarkFailures() {
+  for (std::size_t c = 0; c < runs_.size(); ++c) {
+    if (first_failure_[c].load() < config_.tracks) {
+      runs_[c].failed = true;
+      runs_[c].active = false;
+    }
   }
 }
 
@@ -228,8 +265,15 @@ Result<RankReport> Ranker::Run() {
     }
     RunJobs(jobs);
     for (CandidateRun& r : runs_) r.done = config_.tracks;
+    MarkFailures();
   }
   if (control_.Cancelled()) return MakeError(ErrorKind::kCancelled, "cancelled", "ranking cancelled");
+  for (std::size_t c = 0; c < runs_.size(); ++c) {
+    if (!runs_[c].failed) continue;
+    const int e = first_failure_[c].load();
+    report.failed.push_back({candidates_[c].name, config_.seed0 + static_cast<std::uint64_t>(e),
+                             *runs_[c].failures[static_cast<std::size_t>(e)]});
+  }
 
   const std::vector<int> order = Order();
   for (std::size_t pos = 0; pos < order.size(); ++pos) {
@@ -252,17 +296,21 @@ Result<RankReport> Ranker::Run() {
     }
     report.adaptive.episodes_run += run.done;
     report.sim_steps += row.stats.sim_steps;
+    report.candidate_cpu_s += std::accumulate(run.cpu.begin(), run.cpu.begin() + run.done, 0.0);
     report.ranking.push_back(std::move(row));
   }
   report.adaptive.enabled = config_.adaptive;
   report.adaptive.episodes_planned = static_cast<int>(candidates_.size()) * config_.tracks;
   if (config_.adaptive) {
-    for (const CandidateRun& run : runs_) report.adaptive.sim_steps_run += SimSteps(run, run.done);
+    for (const CandidateRun& run : runs_) {
+      if (!run.failed) report.adaptive.sim_steps_run += SimSteps(run, run.done);
+    }
   }
   if (config_.adaptive && config_.adaptive_verify) {
     // Episodes are deterministic, so finishing the skipped ones gives exactly the fixed-N run.
     std::vector<Job> rest;
     for (int c = 0; c < static_cast<int>(candidates_.size()); ++c) {
+      if (runs_[static_cast<std::size_t>(c)].failed) continue;
       for (int e = runs_[static_cast<std::size_t>(c)].done; e < config_.tracks; ++e) rest.push_back({c, e});
     }
     RunJobs(rest);
@@ -272,7 +320,9 @@ Result<RankReport> Ranker::Run() {
     const std::vector<int> fixed = Order();
     for (int c : fixed) report.adaptive.fixed_order.push_back(candidates_[static_cast<std::size_t>(c)].name);
     report.adaptive.order_equals_fixed = fixed == order;
-    for (const CandidateRun& run : runs_) report.adaptive.sim_steps_fixed += SimSteps(run, run.done);
+    for (const CandidateRun& run : runs_) {
+      if (!run.failed) report.adaptive.sim_steps_fixed += SimSteps(run, run.done);
+    }
   }
   if (config_.references) {
     auto refs = References();

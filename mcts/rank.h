@@ -16,6 +16,7 @@
 #include "common/error.h"
 #include "common/run_control.h"
 #include "mcts/mcts_config.h"
+#include "mcts/uct_planner.h"
 #include "reward/reward_fn.h"
 #include "sim/env_config.h"
 #include "sim/evaluation.h"
@@ -59,6 +60,14 @@ struct RankedRow {
   bool settled_early = false;       // adaptive mode stopped its episodes early
 };
 
+// A candidate the planner could not use: on some track its reward (or a discounted
+// return of it) was not a finite number. It is not ranked; the others still are.
+struct FailedCandidate {
+  std::string name;
+  std::uint64_t track_seed = 0;  // the lowest seed on which it failed (deterministic)
+  NonFiniteReward error;
+};
+
 struct AdaptiveSummary {
   bool enabled = false;
   int episodes_run = 0;        // candidate episodes actually run
@@ -74,14 +83,20 @@ struct AdaptiveSummary {
 
 struct RankReport {
   std::vector<RankedRow> ranking;              // best first
+  std::vector<FailedCandidate> failed;         // not ranked (non-finite reward), input order
   std::vector<sim::PolicyStats> references;    // hold, pure-pursuit
   AdaptiveSummary adaptive;
   RankConfig config;
   double wall_s = 0;                           // whole ranking, s
+  // CPU seconds of the ranked candidates' episodes (thread CPU time, summed over
+  // threads): the cost of the ranking itself, without the references.
+  double candidate_cpu_s = 0;
   std::int64_t sim_steps = 0;                  // all simulator steps, references included
 };
 
 // Fails with kInvalidArgument for a bad config or no candidates, kCancelled on cancel.
+// A candidate whose reward is not finite on some track is listed in `failed`, not an
+// error of the whole ranking.
 // `references` (e.g. baselines::StandardReferences(): hold and pure pursuit) run on the
 // same tracks when config.references is set; they are injected because the policies
 // live above this module.
@@ -89,7 +104,10 @@ Result<RankReport> Rank(const std::vector<Candidate>& candidates, const RankConf
                         const RunControl& control = {},
                         const std::vector<sim::NamedPolicy>& references = {});
 
-// {"ranking":[...], "references":[...], "adaptive":{...}, "config":{...}, ...}
+// {"code":"non_finite_reward","message","track_seed","step","decision_step","reward","vars":{...}}
+nlohmann::json ToJson(const NonFiniteReward& failure, std::uint64_t track_seed);
+
+// {"ranking":[...], "failed":[...], "references":[...], "adaptive":{...}, "config":{...}, ...}
 nlohmann::json ToJson(const RankReport& report, bool detail = false);
 
 }  // namespace ra::mcts

@@ -75,6 +75,26 @@ Result<RankConfig> RankConfigFromJson(const nlohmann::json& j, const RankConfig&
   return c;
 }
 
+nlohmann::json ToJson(const NonFiniteReward& f, std::uint64_t track_seed) {
+  nlohmann::json vars = nlohmann::json::object();
+  for (int i = 0; i < reward::kNumVars; ++i) {
+    vars[std::string(reward::kVarNames[static_cast<std::size_t>(i)])] = f.vars.values[static_cast<std::size_t>(i)];
+  }
+  // JSON has no inf or nan: the reward is then a string, as the message says it.
+  const nlohmann::json reward = std::isfinite(f.reward) ? nlohmann::json(f.reward)
+                                : std::isnan(f.reward) ? nlohmann::json("nan")
+                                : nlohmann::json(f.reward > 0 ? "inf" : "-inf");
+  return {{"code", "non_finite_reward"},
+          {"message", f.what + " on track seed " + std::to_string(track_seed) + " at step " +
+                          std::to_string(f.step) + " (searching from step " +
+                          std::to_string(f.decision_step) + ")"},
+          {"track_seed", track_seed},
+          {"step", f.step},
+          {"decision_step", f.decision_step},
+          {"reward", reward},
+          {"vars", vars}};
+}
+
 nlohmann::json ToJson(const RankReport& report, bool detail) {
   nlohmann::json ranking = nlohmann::json::array();
   for (const RankedRow& row : report.ranking) {
@@ -103,11 +123,17 @@ nlohmann::json ToJson(const RankReport& report, bool detail) {
                           {"order_equals_fixed", a.order_equals_fixed},
                           {"sim_steps_fixed", a.sim_steps_fixed}};
   }
+  nlohmann::json failed = nlohmann::json::array();
+  for (const FailedCandidate& f : report.failed) {
+    failed.push_back({{"name", f.name}, {"error", ToJson(f.error, f.track_seed)}});
+  }
   return {{"ranking", ranking},
+          {"failed", failed},
           {"references", references},
           {"adaptive", adaptive},
           {"config", ToJson(report.config)},
           {"wall_s", report.wall_s},
+          {"candidate_cpu_s", report.candidate_cpu_s},
           {"sim_steps", report.sim_steps}};
 }
 

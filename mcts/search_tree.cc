@@ -1,5 +1,7 @@
 #include "mcts/search_tree.h"
 
+#include <cmath>
+
 #include "common/check.h"
 
 namespace ra::mcts {
@@ -26,6 +28,21 @@ int SearchTree::AddChild(int parent, int action, const sim::EnvState& state, dou
   p.children[static_cast<std::size_t>(action)] = index;
   p.expanded += 1;
   return index;
+}
+
+bool SearchTree::Backup(int leaf, double leaf_value, double gamma, ValueRange& range) {
+  double value = leaf_value;
+  bool finite = true;
+  for (int i = leaf;;) {
+    Node& n = node(i);
+    n.AddValue(value);
+    finite = finite && std::isfinite(n.MeanValue());
+    range.Add(value);
+    if (n.parent == kNoNode) break;
+    i = n.parent;
+    value = node(i).reward + gamma * value;
+  }
+  return finite;
 }
 
 bool SearchTree::Advance(int action) {
@@ -59,10 +76,13 @@ bool SearchTree::Advance(int action) {
 
 nlohmann::json SearchTree::ToJson() const {
   nlohmann::json out = nlohmann::json::array();
+  std::vector<int> depth(nodes_.size(), 0);  // parents precede their children
   for (int i = 0; i < size(); ++i) {
     const Node& n = node(i);
+    if (n.parent != kNoNode) depth[static_cast<std::size_t>(i)] = depth[static_cast<std::size_t>(n.parent)] + 1;
     out.push_back({{"id", i},
                    {"parent", n.parent},
+                   {"depth", depth[static_cast<std::size_t>(i)]},
                    {"action", n.action},
                    {"visits", n.visits},
                    {"mean_value", n.MeanValue()},

@@ -20,12 +20,35 @@ struct Node {
   std::array<int, sim::kNumActions> children{kNoNode, kNoNode, kNoNode};
   int expanded = 0;                      // number of children created
   std::int64_t visits = 0;               // n: simulations through this node
-  double value_sum = 0;                  // Σ of backed-up discounted returns from this node
+  // Running mean of the backed-up discounted returns from this node. Kept as a mean, not
+  // a sum, so that n equal returns give exactly that return (a sum divided by n need not).
+  double value_mean = 0;
   double reward = 0;                     // reward of the transition into this node
   bool terminal = false;                 // the transition ended the episode
   sim::EnvState state;                   // simulator state after the transition (clone)
 
-  double MeanValue() const { return visits > 0 ? value_sum / static_cast<double>(visits) : 0.0; }
+  double MeanValue() const { return value_mean; }
+  void AddValue(double value) {
+    visits += 1;
+    value_mean += (value - value_mean) / static_cast<double>(visits);
+  }
+};
+
+// Running range of backed-up values (the `normalize` option's min/max).
+struct ValueRange {
+  double min = 0;
+  double max = 0;
+  bool empty = true;
+
+  void Add(double v) {
+    if (empty) {
+      min = max = v;
+      empty = false;
+    } else {
+      min = v < min ? v : min;
+      max = v > max ? v : max;
+    }
+  }
 };
 
 class SearchTree {
@@ -37,6 +60,12 @@ class SearchTree {
   bool Advance(int action);
 
   int AddChild(int parent, int action, const sim::EnvState& state, double reward, bool terminal);
+
+  // Adds `leaf_value` (the leaf's return: its reward + γ × what follows it, just its
+  // reward when it is terminal) to the leaf and walks up: each parent receives its own
+  // incoming reward + γ × the value below it. Every backed-up value goes into `range`.
+  // Returns false when some node's mean is no longer finite.
+  bool Backup(int leaf, double leaf_value, double gamma, ValueRange& range);
 
   Node& node(int i) { return nodes_[static_cast<std::size_t>(i)]; }
   const Node& node(int i) const { return nodes_[static_cast<std::size_t>(i)]; }

@@ -14,6 +14,10 @@ EpisodeResult RunEpisode(LaneEnv& env, Policy& policy, const EpisodeOptions& opt
   double sum_d = 0, sum_psi = 0;
   while (!env.done()) {
     const int action = policy.Act(env);
+    if (policy.Abandoned()) {
+      r.abandoned = true;
+      break;
+    }
     const StepOutcome out = env.Advance(action);
     const EnvState& s = env.state();
     r.total_reward += out.reward;

@@ -28,6 +28,7 @@ struct EpisodeResult {
   int steps_taken = 0;        // steps simulated, including the one that left the lane
   bool off_track = false;     // the episode ended by leaving the lane
   bool truncated = false;     // the episode ended at max_steps or the track's end
+  bool abandoned = false;     // the policy gave up (Policy::Abandoned): the metrics are partial
   double total_reward = 0;    // undiscounted sum of rewards
   double mean_abs_d = 0;      // mean |d| over the states after each step, m
   double mean_abs_psi = 0;    // mean |ψ| over the same states, rad

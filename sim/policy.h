@@ -12,6 +12,10 @@ class Policy {
   // Called once at the start of each episode, after env.Reset().
   virtual void BeginEpisode(const LaneEnv& /*env*/) {}
   virtual int Act(const LaneEnv& env) = 0;
+  // True once the policy gave up on the episode (it was cancelled, or it cannot act:
+  // e.g. a planner whose reward is not finite). RunEpisode then ends the episode at once
+  // and marks it abandoned; the policy's owner knows why.
+  virtual bool Abandoned() const { return false; }
 };
 
 }  // namespace ra::sim

@@ -127,6 +127,48 @@ TEST(Cli, RankRejectsBadSpecsAndBudgets) {
   EXPECT_EQ(RunCli("rank " + Specs() + "paper_r1.rwd --tree-at x y.json").exit_code, 2);
 }
 
+TEST(Cli, RankWithANonFiniteRewardNamesItExitsOneAndRanksTheRest) {
+  const auto dir = TempDir("ranknan");
+  const std::string inf = (dir / "broken.rwd").string();
+  std::ofstream(inf) << "0 - 1/0\n";
+  const std::string args = "rank " + inf + " " + Specs() + "paper_r4.rwd --tracks 2 --iterations 20 --max-steps 40";
+  const Output table = RunCli(args, true);
+  EXPECT_EQ(table.exit_code, 1);
+  EXPECT_NE(table.out.find("error: broken: reward is -inf on track seed 0 at step 1"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("paper_r4"), std::string::npos);
+  const Output json = RunCli(args + " --json");
+  EXPECT_EQ(json.exit_code, 1);
+  const auto j = nlohmann::json::parse(json.out);
+  ASSERT_EQ(j["ranking"].size(), 1u);
+  EXPECT_EQ(j["ranking"][0]["name"], "paper_r4");
+  ASSERT_EQ(j["failed"].size(), 1u);
+  EXPECT_EQ(j["failed"][0]["name"], "broken");
+  EXPECT_EQ(j["failed"][0]["error"]["code"], "non_finite_reward");
+  EXPECT_EQ(j["failed"][0]["error"]["track_seed"], 0);
+}
+
+// With H = 1 there is nothing below the root's children: each child's mean is exactly the
+// reward of its transition (the tree file shows it).
+TEST(Cli, RankTreeAtWithHorizonOneShowsRootChildMeansEqualToTheirRewards) {
+  const auto dir = TempDir("rankdepth1");
+  const Output o = RunCli("rank " + Specs() + "paper_r3.rwd --tracks 1 --max-steps 10 --depth 1 --tree-at 3 " +
+                          (dir / "tree.json").string());
+  ASSERT_EQ(o.exit_code, 0);
+  const auto tree = nlohmann::json::parse(std::ifstream(dir / "tree.json"));
+  const auto& nodes = tree["candidates"][0]["tree"]["nodes"];
+  ASSERT_EQ(nodes.size(), 4u);
+  for (std::size_t i = 1; i < nodes.size(); ++i) {
+    EXPECT_EQ(nodes[i]["depth"], 1);
+    EXPECT_EQ(nodes[i]["mean_value"].get<double>(), nodes[i]["reward"].get<double>()) << i;
+  }
+}
+
+TEST(Cli, RankEndsOnATerminalHeavySimStepBudget) {
+  const Output o = RunCli("rank " + Specs() + "paper_r3.rwd --tracks 1 --max-steps 5 --budget-steps 100 --json");
+  ASSERT_EQ(o.exit_code, 0);
+  EXPECT_EQ(nlohmann::json::parse(o.out)["ranking"][0]["mean_steps"], 5.0);
+}
+
 // A cut-down ranking-agreement run: both DQN variants, two speeds, the documented files and
 // self-consistent statistics (the orders are permutations, τ agrees with its pair counts).
 TEST(Cli, ExperimentWritesBothOrdersAndKendallTau) {

@@ -1,5 +1,7 @@
 #include "mcts/uct_planner.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <memory>
 
@@ -36,19 +38,24 @@ TEST(UctPlanner, SteersAnOffsetCarBackToTheCenterOfAStraightTrack) {
   MctsPolicy policy(config);
   const sim::EpisodeResult r = sim::RunEpisode(env, policy, {.record_trace = true});
   ASSERT_FALSE(r.off_track);
-  // Right turns (action 2) move the car toward the centre: it turns right first, and
-  // its heading points toward the centre until it gets there.
-  EXPECT_EQ(r.trace[0].action, 2);
-  for (int t = 1; t < 5; ++t) EXPECT_LT(r.trace[static_cast<std::size_t>(t)].psi, 0.0) << t;
+  // Right turns (action 2) move the car toward the centre: its first steering action
+  // within the first few steps is a right turn (over a 30-step horizon a step or two of
+  // holding costs little), and its heading then points toward the centre.
+  std::size_t first_steer = 0;
+  while (first_steer < r.trace.size() && r.trace[first_steer].action == sim::kHoldAction) ++first_steer;
+  ASSERT_LT(first_steer, 6u);
+  EXPECT_EQ(r.trace[first_steer].action, 2);
+  for (std::size_t t = first_steer; t < first_steer + 5; ++t) EXPECT_LT(r.trace[t].psi, 0.0) << t;
   EXPECT_LT(r.trace[10].d, 0.8);
   EXPECT_LT(std::abs(r.trace.back().d), 0.2);
 }
 
-TEST(UctPlanner, KeepsTheChosenSubtreeAndItsStateMatchesTheRealEpisode) {
+TEST(UctPlanner, ReuseKeepsTheChosenSubtreeAndItsStateMatchesTheRealEpisode) {
   sim::EnvConfig env_config;
   sim::LaneEnv env = sim::LaneEnv::ForSeed(3, env_config, Reward("off_track ? -1 : 1"));
   MctsConfig config;
   config.iterations = 60;
+  config.reuse = true;
   UctPlanner planner(config);
   planner.BeginEpisode(env, 7);
   for (int i = 0; i < 10; ++i) {
@@ -59,6 +66,176 @@ TEST(UctPlanner, KeepsTheChosenSubtreeAndItsStateMatchesTheRealEpisode) {
     ASSERT_EQ(root.y, env.state().y);
     ASSERT_EQ(root.t, env.state().t);
     ASSERT_GT(planner.tree().root().visits, 0);  // reused, not rebuilt
+  }
+}
+
+TEST(UctPlanner, WithoutReuseEveryDecisionSearchesAFreshTreeWithinTheHorizon) {
+  sim::EnvConfig env_config;
+  sim::LaneEnv env = sim::LaneEnv::ForSeed(3, env_config, Reward("off_track ? -1 : 1 - abs(d)"));
+  MctsConfig config;
+  config.iterations = 120;
+  config.depth = 6;
+  UctPlanner planner(config);
+  planner.BeginEpisode(env, 7);
+  for (int i = 0; i < 5; ++i) {
+    planner.Search(env);
+    const SearchTree& tree = planner.tree();
+    EXPECT_EQ(tree.root().state.t, env.state().t);
+    EXPECT_EQ(tree.root().visits, 120);  // K iterations, nothing carried over
+    EXPECT_LE(tree.size(), 1 + 120);  // at most one new node per iteration
+    const auto nodes = tree.ToJson();
+    int deepest = 0;
+    for (const auto& n : nodes) deepest = std::max(deepest, n["depth"].get<int>());
+    EXPECT_LE(deepest, 6);  // a node H steps below the root is never expanded
+    env.Advance(planner.Commit());
+  }
+}
+
+// root → A (r = 10) → B (r = 1, terminal), γ = 0.5, and a second child C (r = 2) of A
+// whose rollout returned 4: the values every node must hold, by hand.
+TEST(SearchTree, BackupGivesEachNodeItsOwnRewardPlusDiscountedValueBelow) {
+  SearchTree tree;
+  tree.Reset(sim::EnvState{});
+  const int a = tree.AddChild(0, 0, sim::EnvState{}, 10.0, false);
+  const int b = tree.AddChild(a, 1, sim::EnvState{}, 1.0, true);
+  ValueRange range;
+  // B is terminal: its value is its reward, its future 0.
+  ASSERT_TRUE(tree.Backup(b, 1.0, 0.5, range));
+  EXPECT_EQ(tree.node(b).MeanValue(), 1.0);
+  EXPECT_EQ(tree.node(a).MeanValue(), 10.5);  // 10 + 0.5 · 1, not 1 + 0.5 · 1
+  EXPECT_EQ(tree.root().MeanValue(), 5.25);   // 0 + 0.5 · 10.5
+  const int c = tree.AddChild(a, 2, sim::EnvState{}, 2.0, false);
+  ASSERT_TRUE(tree.Backup(c, 2.0 + 0.5 * 4.0, 0.5, range));
+  EXPECT_EQ(tree.node(c).MeanValue(), 4.0);
+  EXPECT_EQ(tree.node(a).MeanValue(), (10.5 + 12.0) / 2);   // second return 10 + 0.5 · 4
+  EXPECT_EQ(tree.root().MeanValue(), (5.25 + 6.0) / 2);     // 0.5 · 12
+  EXPECT_EQ(tree.root().visits, 2);
+  EXPECT_EQ(tree.node(a).visits, 2);
+  EXPECT_EQ(tree.node(b).visits, 1);
+  EXPECT_EQ(range.min, 1.0);
+  EXPECT_EQ(range.max, 12.0);
+  // A second backup through the terminal node adds the same value again.
+  ASSERT_TRUE(tree.Backup(b, 1.0, 0.5, range));
+  EXPECT_EQ(tree.node(b).MeanValue(), 1.0);
+  EXPECT_EQ(tree.node(a).MeanValue(), (10.5 + 12.0 + 10.5) / 3);
+}
+
+TEST(SearchTree, BackupReportsAnOverflowingValue) {
+  SearchTree tree;
+  tree.Reset(sim::EnvState{});
+  const int a = tree.AddChild(0, 0, sim::EnvState{}, 1.5e308, false);
+  ValueRange range;
+  EXPECT_FALSE(tree.Backup(a, 1.5e308 + 0.99 * 1.5e308, 0.99, range));
+}
+
+TEST(UctPlanner, WithHorizonOneEveryRootChildsMeanIsItsReward) {
+  sim::EnvConfig env_config;
+  sim::LaneEnv env = sim::LaneEnv::ForSeed(2, env_config, Reward("off_track ? -5 : 1 - abs(d) - abs(psi)"));
+  MctsConfig config;
+  config.iterations = 90;
+  config.depth = 1;
+  UctPlanner planner(config);
+  planner.BeginEpisode(env, 3);
+  for (int i = 0; i < 4; ++i) {
+    planner.Search(env);
+    const SearchTree& tree = planner.tree();
+    EXPECT_EQ(tree.size(), 4);  // the root and its three children, nothing deeper
+    for (int child : tree.root().children) {
+      ASSERT_NE(child, kNoNode);
+      EXPECT_EQ(tree.node(child).MeanValue(), tree.node(child).reward);
+      EXPECT_GT(tree.node(child).visits, 1);
+    }
+    env.Advance(planner.Commit());
+  }
+  EXPECT_EQ(planner.sim_steps(), 4 * 3);  // one expansion per child, no rollouts
+}
+
+// One step before the truncation every child is terminal: iterations simulate nothing
+// once the root is expanded. A sim_steps budget must still end.
+TEST(UctPlanner, SimStepBudgetEndsWhenIterationsSimulateNothing) {
+  sim::EnvConfig env_config;
+  env_config.max_steps = 5;
+  sim::LaneEnv env = sim::LaneEnv::ForSeed(1, env_config, Reward("1 - abs(d)"));
+  for (int i = 0; i < 4; ++i) env.Advance(sim::kHoldAction);
+  MctsConfig config;
+  config.budget = BudgetKind::kSimSteps;
+  config.sim_steps = 100;
+  UctPlanner planner(config);
+  planner.BeginEpisode(env, 1);
+  planner.Search(env);
+  EXPECT_EQ(planner.sim_steps(), 3);        // the three expansions
+  EXPECT_LE(planner.iterations(), 100);     // each empty iteration still used the budget
+  EXPECT_GE(planner.iterations(), 98);
+  for (int child : planner.tree().root().children) EXPECT_TRUE(planner.tree().node(child).terminal);
+}
+
+TEST(UctPlanner, StopFlagEndsALongSearchAtOnce) {
+  sim::EnvConfig env_config;
+  sim::LaneEnv env = sim::LaneEnv::ForSeed(1, env_config, Reward("1 - abs(d)"));
+  MctsConfig config;
+  config.iterations = kMaxIterations;
+  std::atomic<bool> stop{true};
+  UctPlanner planner(config);
+  planner.set_stop(&stop);
+  planner.BeginEpisode(env, 1);
+  planner.Search(env);
+  EXPECT_TRUE(planner.stopped());
+  EXPECT_LE(planner.iterations(), 64);
+}
+
+TEST(UctPlanner, NonFiniteRewardStopsTheSearchAndSaysWhere) {
+  sim::EnvConfig env_config;
+  sim::LaneEnv env = sim::LaneEnv::ForSeed(1, env_config, Reward("0 - 1/0"));
+  MctsConfig config;
+  UctPlanner planner(config);
+  planner.BeginEpisode(env, 1);
+  planner.Search(env);
+  ASSERT_TRUE(planner.failure().has_value());
+  EXPECT_EQ(planner.failure()->what, "reward is -inf");
+  EXPECT_EQ(planner.failure()->step, 1);
+  EXPECT_EQ(planner.failure()->decision_step, 0);
+  EXPECT_EQ(planner.iterations(), 1);
+  // The variables are the transition's: speed 10 m/s, lane half-width from the config.
+  EXPECT_EQ(planner.failure()->vars[reward::Var::kV], env_config.speed);
+  EXPECT_EQ(planner.failure()->vars[reward::Var::kW], env_config.lane_half_width);
+  EXPECT_EQ(planner.failure()->vars[reward::Var::kT], 1.0);
+}
+
+TEST(UctPlanner, OverflowingReturnIsANonFiniteFailureOnItsTransition) {
+  sim::EnvConfig env_config;
+  sim::LaneEnv env = sim::LaneEnv::ForSeed(1, env_config, Reward("1.5e308"));
+  MctsConfig config;
+  UctPlanner planner(config);
+  planner.BeginEpisode(env, 1);
+  planner.Search(env);
+  ASSERT_TRUE(planner.failure().has_value());
+  EXPECT_EQ(planner.failure()->what, "discounted return overflows");
+  EXPECT_EQ(planner.failure()->reward, 1.5e308);
+  // The leaf is step 1; the rollout's return is 1.5e308 after step 2 and overflows at step 3.
+  EXPECT_EQ(planner.failure()->step, 3);
+}
+
+// With normalize the search sees only ratios of value differences, so a reward scaled by
+// a positive constant drives exactly the same episode.
+TEST(UctPlanner, NormalizedSearchIsInvariantToTheRewardsScale) {
+  sim::EnvConfig env_config;
+  env_config.max_steps = 120;
+  MctsConfig config;
+  config.iterations = 60;
+  config.normalize = true;
+  for (std::uint64_t seed = 0; seed < 3; ++seed) {
+    std::vector<std::vector<int>> actions;
+    for (const char* source : {"off_track ? -1 : 1 - abs(d)", "100 * (off_track ? -1 : 1 - abs(d))",
+                               "0.25 * (off_track ? -1 : 1 - abs(d))"}) {
+      sim::LaneEnv env = sim::LaneEnv::ForSeed(seed, env_config, Reward(source));
+      MctsPolicy policy(config);
+      const sim::EpisodeResult r = sim::RunEpisode(env, policy, {.record_trace = true});
+      std::vector<int> a;
+      for (const auto& row : r.trace) a.push_back(row.action);
+      actions.push_back(a);
+    }
+    EXPECT_EQ(actions[0], actions[1]) << "seed " << seed;
+    EXPECT_EQ(actions[0], actions[2]) << "seed " << seed;
   }
 }
 
@@ -125,6 +302,13 @@ TEST(MctsConfig, RoundTripsAndRejectsBadValues) {
   EXPECT_FALSE(MctsConfigFromJson({{"iterations", kMaxIterations + 1}}));
   EXPECT_FALSE(MctsConfigFromJson({{"gamma", 1.5}}));
   EXPECT_FALSE(MctsConfigFromJson({{"budget", "forever"}}));
+  auto depth0 = MctsConfigFromJson({{"depth", 0}});
+  ASSERT_FALSE(depth0);
+  EXPECT_EQ(depth0.error().field, "mcts.depth");
+  auto reuse = MctsConfigFromJson({{"reuse", true}});
+  ASSERT_TRUE(reuse);
+  EXPECT_TRUE(reuse->reuse);
+  EXPECT_FALSE(MctsConfigFromJson({{"reuse", 1}}));
   auto unknown = MctsConfigFromJson({{"iters", 5}});
   ASSERT_FALSE(unknown);
   EXPECT_EQ(unknown.error().field, "mcts.iters");

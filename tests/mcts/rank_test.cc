@@ -1,6 +1,8 @@
 #include "mcts/rank.h"
 
+#include <chrono>
 #include <cstdlib>
+#include <thread>
 #include <memory>
 
 #include <gtest/gtest.h>
@@ -62,6 +64,7 @@ TEST(Rank, ConstructedCandidatesRankInTheirObviousOrder) {
 
 nlohmann::json WithoutWallTimes(nlohmann::json j) {
   j.erase("wall_s");
+  j.erase("candidate_cpu_s");
   for (auto& row : j["ranking"]) row.erase("wall_s");
   for (auto& row : j["references"]) row.erase("wall_s");
   return j;
@@ -180,6 +183,68 @@ TEST(Rank, CancellationStopsTheRanking) {
   auto r = Rank(ObviousCandidates(), SmallConfig(5), control);
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().kind, ErrorKind::kCancelled);
+}
+
+// A budget that would take minutes (100 000 iterations per decision, 1000 decisions per
+// episode): the planner polls the flag inside the search, so cancelling mid-decision
+// ends the ranking within 0.5 s.
+TEST(Rank, CancelMidSearchEndsWithinHalfASecond) {
+  RankConfig c = SmallConfig(4);
+  c.env.max_steps = 1000;
+  c.mcts.iterations = kMaxIterations;
+  c.references = false;
+  std::atomic<bool> cancel{false};
+  RunControl control;
+  control.cancel = &cancel;
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point requested;
+  std::thread canceller([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    requested = Clock::now();
+    cancel = true;
+  });
+  auto r = Rank(ObviousCandidates(), c, control);
+  const double after = std::chrono::duration<double>(Clock::now() - requested).count();
+  canceller.join();
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().kind, ErrorKind::kCancelled);
+  EXPECT_LT(after, 0.5);
+}
+
+// A reward that is not finite is a per-candidate error: the episode stops, the row says
+// why and where, the other candidates are still ranked, for any thread count.
+TEST(Rank, NonFiniteRewardsFailTheirCandidateOnlyAndSayWhere) {
+  std::vector<Candidate> candidates = {{"minus_inf", Reward("0 - 1/0")},
+                                       {"survival", Reward("off_track ? 0 : 1")},
+                                       {"nan", Reward("0/0")},
+                                       {"nan_off_center", Reward("abs(d) > 0.6 ? 0/0 : 1 - abs(d)")},
+                                       {"centering", Reward("off_track ? -100 : 1 - abs(d)")}};
+  RankConfig c = SmallConfig(4);
+  c.threads = 1;
+  auto one = Rank(candidates, c);
+  c.threads = 2;
+  auto two = Rank(candidates, c);
+  ASSERT_TRUE(one) << one.error().message;
+  ASSERT_TRUE(two) << two.error().message;
+  ASSERT_EQ(one->ranking.size(), 2u);
+  EXPECT_EQ(one->ranking[0].stats.name, "centering");
+  EXPECT_EQ(one->ranking[1].stats.name, "survival");
+  ASSERT_EQ(one->failed.size(), 3u);
+  EXPECT_EQ(one->failed[0].name, "minus_inf");
+  EXPECT_EQ(one->failed[0].error.what, "reward is -inf");
+  EXPECT_EQ(one->failed[0].track_seed, 0u);
+  EXPECT_EQ(one->failed[1].name, "nan");
+  EXPECT_EQ(one->failed[1].error.what, "reward is nan");
+  EXPECT_EQ(one->failed[2].name, "nan_off_center");
+  EXPECT_EQ(one->failed[2].error.what, "reward is nan");
+  EXPECT_GT(std::abs(one->failed[2].error.vars[reward::Var::kD]), 0.6);  // where it is nan
+  const nlohmann::json j = ToJson(*one);
+  ASSERT_EQ(j["failed"].size(), 3u);
+  EXPECT_EQ(j["failed"][0]["error"]["code"], "non_finite_reward");
+  EXPECT_EQ(j["failed"][0]["error"]["reward"], "-inf");
+  EXPECT_EQ(j["failed"][1]["error"]["reward"], "nan");
+  EXPECT_TRUE(j["failed"][2]["error"]["vars"].contains("psi"));
+  EXPECT_EQ(WithoutWallTimes(j).dump(), WithoutWallTimes(ToJson(*two)).dump());
 }
 
 TEST(RankConfig, JsonRoundTripAndStrictKeys) {
