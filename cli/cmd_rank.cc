@@ -299,7 +299,8 @@ CommandRegistrar reg("rank", [](CLI::App& app, CliContext& ctx) {
   sub->add_option("--c", a->config.mcts.c, "Exploration constant c");
   sub->add_option("--gamma", a->config.mcts.gamma, "Discount factor");
   sub->add_option("--rollout-seed", a->config.mcts.seed, "Seed of the rollout RNG");
-  sub->add_flag("--normalize", a->config.mcts.normalize, "Rescale returns by the tree's min/max");
+  sub->add_flag("--normalize,!--no-normalize", a->config.mcts.normalize,
+                "Rescale returns by the tree's min/max (default; --no-normalize is the paper's setting)");
   sub->add_flag("--adaptive", a->config.adaptive, "Stop spending episodes on settled candidates");
   sub->add_flag("--adaptive-verify", a->config.adaptive_verify,
                 "With --adaptive: also run the skipped episodes and compare with the fixed-N order");

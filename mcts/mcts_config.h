@@ -1,4 +1,5 @@
-// Configuration of the UCT planner (paper Eq. 14); defaults are the SPEC's.
+// Configuration of the UCT planner (paper Eq. 14); defaults are the SPEC's, except
+// `normalize` (docs/mcts.md says why).
 #pragma once
 
 #include <cstdint>
@@ -25,7 +26,9 @@ struct MctsConfig {
   int depth = 30;                // H: planning horizon from the decision (tree + rollout), steps
   double gamma = 0.99;           // discount of rewards along a simulation
   std::uint64_t seed = 0;        // rollout RNG seed (mixed with the track seed per episode)
-  bool normalize = false;        // rescale backed-up returns by the tree's running min/max
+  // Rescale backed-up returns by the tree's running min/max, so that c means the same for
+  // a reward of any scale (on by default: docs/mcts.md; false is the paper's setting).
+  bool normalize = true;
   BudgetKind budget = BudgetKind::kIterations;
   std::int64_t sim_steps = 6000; // simulator steps per decision when budget = sim_steps
   bool reuse = false;            // keep the played child's subtree for the next decision

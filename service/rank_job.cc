@@ -85,7 +85,7 @@ class RankKind final : public JobKind {
     for (const auto& cand : candidates) {
       if (ctx.control.Cancelled()) return;
       sim::LaneEnv env = sim::LaneEnv::ForSeed(config.seed0, config.env, cand.reward);
-      mcts::MctsPolicy policy(config.mcts, cand.name == winner ? 0 : -1);
+      mcts::MctsPolicy policy(config.mcts, cand.name == winner ? 0 : -1, ctx.control.cancel);
       sim::EpisodeResult r = sim::RunEpisode(env, policy, {.record_trace = true});
       out.sim_steps += r.steps_taken + policy.planning_steps();
       nlohmann::json xs = nlohmann::json::array(), ys = nlohmann::json::array();
