@@ -9,6 +9,7 @@
 #include "baselines/continuous_drive.h"
 #include "baselines/reference_policies.h"
 #include "solvers/ipopt_solver.h"
+#include "sim/pure_pursuit.h"
 #include "solvers/lane_ocp.h"
 
 namespace ra::baselines {
@@ -255,7 +256,7 @@ Result<MpcResult> SolveReceding(const MpcProblem& p, const MpcConfig& c,
       prev_steps = 0;
     }
     if (c.quantize) {
-      const int a = NearestSteeringAction(drive.state().delta, drive.state().delta + u, p.env);
+      const int a = sim::NearestSteeringAction(drive.state().delta, drive.state().delta + u, p.env);
       u = sim::kActionSign[static_cast<std::size_t>(a)] * p.env.steer_step;
     }
     drive.Step(u);

@@ -31,10 +31,8 @@ class RandomPolicy : public sim::Policy {
   Rng rng_;
 };
 
-// Geometric pure pursuit on the bicycle: aim at the centerline point `lookahead` metres
-// ahead of the projection, wanted steering δ* = atan(2 L sin α / ℓ) with L = l_f + l_r,
-// α the angle to that point and ℓ its distance; the action is the discrete increment
-// whose resulting steering is nearest δ* (hold on ties).
+// Geometric pure pursuit on the bicycle (the law is sim/pure_pursuit.h): the action is
+// the discrete increment whose resulting steering is nearest the wanted δ* (hold on ties).
 class PurePursuitPolicy : public sim::Policy {
  public:
   // lookahead <= 0 means "max(6 m, 0.8 s × speed)".
@@ -53,8 +51,5 @@ Result<std::unique_ptr<sim::Policy>> MakeReferencePolicy(const std::string& name
 
 // The reference rows of every ranking: hold (floor) and pure pursuit (ceiling).
 std::vector<sim::NamedPolicy> StandardReferences();
-
-// Chooses the action whose clamped steering is nearest `wanted` (hold on ties).
-int NearestSteeringAction(double delta, double wanted, const sim::EnvConfig& config);
 
 }  // namespace ra::baselines

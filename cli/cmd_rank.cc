@@ -17,6 +17,7 @@
 #include "cli/progress_bar.h"
 #include "cli/rank_mpc.h"
 #include "cli/spec_files.h"
+#include "mcts/ladder.h"
 #include "mcts/mcts_policy.h"
 #include "mcts/rank.h"
 #include "plots/svg_files.h"
@@ -30,6 +31,8 @@ struct RankArgs {
   mcts::RankConfig config;
   EnvOptions env;
   std::optional<std::int64_t> budget_steps;
+  std::string rollout = "random";
+  std::string ladder;  // AXIS=L1,L2,...
   bool no_references = false;
   bool json = false;
   std::optional<std::uint64_t> trace_seed;
@@ -47,6 +50,42 @@ std::string TableRow(const sim::PolicyStats& s, const std::string& rank, const s
   return fmt::format("{:>4}  {:<18} {:>8.1f}  [{:>7.1f}, {:>7.1f}] {:>7.1f} {:>7.0f}%  {:>7.3f} {:>8.4f} {:>10}  {}\n",
                      rank, s.name.substr(0, 18), s.mean_steps, s.ci95.lo, s.ci95.hi, s.median_steps,
                      100 * s.success_rate, s.mean_abs_d, s.mean_abs_psi, ret, sep);
+}
+
+std::string LevelLabel(const mcts::LadderConfig& ladder, double level) {
+  return ladder.axis == mcts::LadderAxis::kIterations ? fmt::format("{}", static_cast<int>(level))
+                                                       : fmt::format("{:g}", level);
+}
+
+// Mean steps per candidate and level, the area with its CI, the hardest level passed.
+void PrintLadder(const mcts::LadderReport& ladder) {
+  const mcts::LadderConfig& c = ladder.config;
+  std::string head = fmt::format("ladder over {} (mean steps per level; area = mean normalised steps over the levels)\n",
+                                 mcts::AxisName(c.axis));
+  head += fmt::format("{:>4}  {:<18}", "rank", "candidate");
+  for (double level : c.levels) head += fmt::format(" {:>8}", LevelLabel(c, level));
+  head += fmt::format("  {:>6} {:>16}  {:>8}  {}\n", "area", "95% CI", "passes", "vs next");
+  std::printf("%s", head.c_str());
+  for (std::size_t i = 0; i < ladder.candidates.size(); ++i) {
+    const mcts::LadderCandidate& cand = ladder.candidates[i];
+    std::string line = fmt::format("{:>4}  {:<18}", i + 1, cand.name.substr(0, 18));
+    for (const auto& row : cand.levels) {
+      line += row ? fmt::format(" {:>8.1f}", row->stats.mean_steps) : fmt::format(" {:>8}", "skipped");
+    }
+    const std::string passes = cand.hardest_passed ? LevelLabel(c, *cand.hardest_passed) : "none";
+    const std::string sep = i + 1 == ladder.candidates.size() ? ""
+                            : ladder.separated_from_next[i] ? "separated"
+                                                            : "NOT separated";
+    line += fmt::format("  {:>6.3f}{} [{:.3f}, {:.3f}]  {:>8}  {}\n", cand.auc, cand.auc_is_upper_bound ? "*" : " ",
+                        cand.auc_ci95.lo, cand.auc_ci95.hi, passes, sep);
+    std::printf("%s", line.c_str());
+  }
+  std::printf("%s", fmt::format("{} of {} candidate episodes of the full grid run{}\n", ladder.episodes_run,
+                                ladder.episodes_full_grid,
+                                ladder.episodes_run < ladder.episodes_full_grid
+                                    ? " (* = stopped after a clear failure: area is an upper bound)"
+                                    : "")
+                        .c_str());
 }
 
 void PrintMpc(const nlohmann::json& report_json) {
@@ -209,6 +248,20 @@ int RunRank(RankArgs& args) {
   args.config.env = *env;
   args.config.references = !args.no_references;
   if (args.config.adaptive_verify) args.config.adaptive = true;
+  if (auto rollout = mcts::RolloutFromName(args.rollout); rollout) {
+    args.config.mcts.rollout = *rollout;
+  } else {
+    std::fprintf(stderr, "error: --rollout %s\n", rollout.error().message.c_str());
+    return kExitUsage;
+  }
+  if (!args.ladder.empty()) {
+    auto ladder = mcts::ParseLadder(args.ladder);
+    if (!ladder) {
+      std::fprintf(stderr, "error: --ladder: %s: %s\n", ladder.error().field.c_str(), ladder.error().message.c_str());
+      return kExitUsage;
+    }
+    args.config.ladder = *ladder;
+  }
   if (args.budget_steps) {
     args.config.mcts.budget = mcts::BudgetKind::kSimSteps;
     args.config.mcts.sim_steps = *args.budget_steps;
@@ -276,7 +329,11 @@ int RunRank(RankArgs& args) {
   if (args.json) {
     std::printf("%s\n", report_json.dump(2).c_str());
   } else {
+    if (report->ladder) {
+      std::printf("easiest level's ranking:\n");
+    }
     PrintTable(*report, timing);
+    if (report->ladder) PrintLadder(*report->ladder);
     PrintMpc(report_json);
   }
   for (const mcts::FailedCandidate& f : report->failed) {
@@ -296,6 +353,10 @@ CommandRegistrar reg("rank", [](CLI::App& app, CliContext& ctx) {
   sub->add_option("--budget-steps", a->budget_steps, "Per-decision budget in simulator steps instead");
   sub->add_option("--depth", a->config.mcts.depth, "Planning horizon H: tree depth + rollout, steps");
   sub->add_flag("--reuse", a->config.mcts.reuse, "Keep the played subtree for the next decision");
+  sub->add_option("--rollout", a->rollout, "Rollout policy: random (default), hold, pure_pursuit, greedy");
+  sub->add_option("--ladder", a->ladder,
+                  "AXIS=L1,L2,...: rank at every level (speed=10,30,50; iterations=5,20,200; "
+                  "lane_half_width=1.5,1,0.5)");
   sub->add_option("--c", a->config.mcts.c, "Exploration constant c");
   sub->add_option("--gamma", a->config.mcts.gamma, "Discount factor");
   sub->add_option("--rollout-seed", a->config.mcts.seed, "Seed of the rollout RNG");

@@ -90,3 +90,28 @@ PairedComparison PairedTest(std::span<const double> a, std::span<const double> b
 }
 
 }  // namespace ra
+
+namespace ra {
+
+Interval95 WilsonCI95(int successes, int n) {
+  if (n <= 0) return {0.0, 1.0};
+  const double z = 1.959963984540054;
+  const double nn = static_cast<double>(n);
+  const double p = successes / nn;
+  const double denom = 1 + z * z / nn;
+  const double centre = (p + z * z / (2 * nn)) / denom;
+  const double half = z * std::sqrt(p * (1 - p) / nn + z * z / (4 * nn * nn)) / denom;
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+double Percentile(std::vector<double>& xs, double q) {
+  if (xs.empty()) return 0.0;
+  std::sort(xs.begin(), xs.end());
+  const double pos = q * static_cast<double>(xs.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, xs.size() - 1);
+  const double f = pos - static_cast<double>(lo);
+  return xs[lo] + f * (xs[hi] - xs[lo]);
+}
+
+}  // namespace ra

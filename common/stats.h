@@ -29,6 +29,13 @@ double TUpperQuantile(double p, int df);
 // Student-t interval of the mean (degenerate [m, m] for n < 2 or zero spread).
 Interval95 MeanCI95(std::span<const double> xs);
 
+// Wilson score 95 % interval of a proportion: successes of n trials (n > 0). Unlike the
+// normal approximation it stays inside [0, 1] and is informative at 0 or n successes.
+Interval95 WilsonCI95(int successes, int n);
+
+// Linear-interpolated percentile q in [0, 1] of `xs` (sorted in place).
+double Percentile(std::vector<double>& xs, double q);
+
 struct PairedComparison {
   double mean_diff = 0;  // mean of a_i − b_i
   Interval95 ci;         // 95 % t interval of the mean difference

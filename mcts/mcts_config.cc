@@ -1,10 +1,38 @@
 #include "mcts/mcts_config.h"
 
+#include <array>
 #include <cmath>
+#include <utility>
 
 #include "common/json_reader.h"
 
 namespace ra::mcts {
+
+namespace {
+
+constexpr std::array<std::pair<RolloutPolicy, std::string_view>, 4> kRollouts = {{
+    {RolloutPolicy::kRandom, "random"},
+    {RolloutPolicy::kHold, "hold"},
+    {RolloutPolicy::kPurePursuit, "pure_pursuit"},
+    {RolloutPolicy::kGreedy, "greedy"},
+}};
+
+}  // namespace
+
+std::string_view RolloutName(RolloutPolicy policy) {
+  for (const auto& [p, name] : kRollouts) {
+    if (p == policy) return name;
+  }
+  return "random";
+}
+
+Result<RolloutPolicy> RolloutFromName(std::string_view name) {
+  for (const auto& [p, n] : kRollouts) {
+    if (n == name) return p;
+  }
+  return FieldError("mcts.rollout", "must be \"random\", \"hold\", \"pure_pursuit\" or \"greedy\", got \"" +
+                                        std::string(name) + "\"");
+}
 
 Status MctsConfig::Validate() const {
   if (iterations < 1 || iterations > kMaxIterations) {
@@ -38,7 +66,8 @@ nlohmann::json ToJson(const MctsConfig& c) {
           {"normalize", c.normalize},
           {"budget", c.budget == BudgetKind::kIterations ? "iterations" : "sim_steps"},
           {"sim_steps", c.sim_steps},
-          {"reuse", c.reuse}};
+          {"reuse", c.reuse},
+          {"rollout", RolloutName(c.rollout)}};
 }
 
 Result<MctsConfig> MctsConfigFromJson(const nlohmann::json& j, const MctsConfig& base) {
@@ -54,6 +83,8 @@ Result<MctsConfig> MctsConfigFromJson(const nlohmann::json& j, const MctsConfig&
   if (s) s = r.String("budget", budget);
   if (s) s = r.Integer("sim_steps", c.sim_steps);
   if (s) s = r.Bool("reuse", c.reuse);
+  std::string rollout(RolloutName(c.rollout));
+  if (s) s = r.String("rollout", rollout);
   if (s) s = r.RejectUnknown();
   if (!s) return std::unexpected(s.error());
   if (budget == "iterations") {
@@ -63,6 +94,9 @@ Result<MctsConfig> MctsConfigFromJson(const nlohmann::json& j, const MctsConfig&
   } else {
     return FieldError("mcts.budget", "must be \"iterations\" or \"sim_steps\", got \"" + budget + "\"");
   }
+  auto policy = RolloutFromName(rollout);
+  if (!policy) return std::unexpected(policy.error());
+  c.rollout = *policy;
   if (auto v = c.Validate(); !v) return std::unexpected(v.error());
   return c;
 }

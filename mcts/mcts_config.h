@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -15,6 +16,18 @@ enum class BudgetKind {
   kIterations,  // `iterations` search iterations per decision
   kSimSteps,    // iterations until `sim_steps` simulator steps are spent per decision
 };
+
+// The policy that plays out a leaf (docs/mcts.md, "Rollout policies").
+enum class RolloutPolicy {
+  kRandom,       // uniformly random actions (the paper's)
+  kHold,         // never steer
+  kPurePursuit,  // the geometric pure-pursuit controller (sim/pure_pursuit.h)
+  kGreedy,       // the action whose next state has the smallest |d| (3 simulated steps each)
+};
+
+std::string_view RolloutName(RolloutPolicy policy);
+// Field error on "mcts.rollout" for an unknown name.
+Result<RolloutPolicy> RolloutFromName(std::string_view name);
 
 inline constexpr int kMaxIterations = 100000;       // cap on iterations per decision
 inline constexpr int kMaxDepth = 1000;              // cap on the planning horizon H
@@ -32,6 +45,7 @@ struct MctsConfig {
   BudgetKind budget = BudgetKind::kIterations;
   std::int64_t sim_steps = 6000; // simulator steps per decision when budget = sim_steps
   bool reuse = false;            // keep the played child's subtree for the next decision
+  RolloutPolicy rollout = RolloutPolicy::kRandom;
 
   Status Validate() const;
 };

@@ -10,6 +10,7 @@
 #include "common/cpu_time.h"
 #include "common/parallel.h"
 #include "common/stats.h"
+#include "mcts/ladder.h"
 #include "mcts/mcts_policy.h"
 
 namespace ra::mcts {
@@ -357,6 +358,7 @@ Result<RankReport> Rank(const std::vector<Candidate>& candidates, const RankConf
                        "candidate name '" + c.name + "' appears twice");
     }
   }
+  if (config.ladder) return RankLadder(candidates, config, control, references);
   Ranker ranker(candidates, config, control, references);
   return ranker.Run();
 }

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 
 #include "common/error.h"
 #include "common/run_control.h"
+#include "mcts/ladder_config.h"
 #include "mcts/mcts_config.h"
 #include "mcts/uct_planner.h"
 #include "reward/reward_fn.h"
@@ -43,6 +45,8 @@ struct RankConfig {
   // report whether the fixed-N order is the same and what each cost. Needs `adaptive`.
   bool adaptive_verify = false;
   bool references = true;    // also run the given reference policies on the same tracks
+  // Sweep one axis over levels (mcts/ladder.h); every level ranks on the same tracks.
+  std::optional<LadderConfig> ladder;
 
   Status Validate() const;
 };
@@ -81,6 +85,8 @@ struct AdaptiveSummary {
   std::int64_t sim_steps_fixed = 0;      // simulator steps of all N episodes of every candidate
 };
 
+struct LadderReport;
+
 struct RankReport {
   std::vector<RankedRow> ranking;              // best first
   std::vector<FailedCandidate> failed;         // not ranked (non-finite reward), input order
@@ -92,6 +98,9 @@ struct RankReport {
   // threads): the cost of the ranking itself, without the references.
   double candidate_cpu_s = 0;
   std::int64_t sim_steps = 0;                  // all simulator steps, references included
+  // With config.ladder: every level, the areas and the ladder order. The fields above are
+  // then the easiest level's ranking (wall, CPU and steps summed over the levels).
+  std::shared_ptr<const LadderReport> ladder;
 };
 
 // Fails with kInvalidArgument for a bad config or no candidates, kCancelled on cancel.
@@ -103,6 +112,9 @@ struct RankReport {
 Result<RankReport> Rank(const std::vector<Candidate>& candidates, const RankConfig& config,
                         const RunControl& control = {},
                         const std::vector<sim::NamedPolicy>& references = {});
+
+// A ranked row: the PolicyStats fields with rank and the separation flags.
+nlohmann::json ToJson(const RankedRow& row, bool detail = false);
 
 // {"code":"non_finite_reward","message","track_seed","step","decision_step","reward","vars":{...}}
 nlohmann::json ToJson(const NonFiniteReward& failure, std::uint64_t track_seed);

@@ -2,6 +2,7 @@
 #include <cmath>
 
 #include "common/json_reader.h"
+#include "mcts/ladder.h"
 #include "mcts/rank.h"
 
 namespace ra::mcts {
@@ -21,18 +22,33 @@ Status RankConfig::Validate() const {
     return FieldError("adaptive_round", "must be in [2, " + std::to_string(kMaxTracks) + "]");
   }
   if (adaptive_verify && !adaptive) return FieldError("adaptive_verify", "needs adaptive: true");
+  if (ladder) {
+    if (auto s = ladder->Validate(); !s) return s;
+    // Every level must be a valid config of its own (e.g. a speed the simulator takes).
+    for (double level : ladder->levels) {
+      const RankConfig c = LevelConfig(*this, level);
+      if (auto s = c.env.Validate(); !s) {
+        return FieldError("ladder.levels", "level " + nlohmann::json(level).dump() + ": " + s.error().message);
+      }
+      if (auto s = c.mcts.Validate(); !s) {
+        return FieldError("ladder.levels", "level " + nlohmann::json(level).dump() + ": " + s.error().message);
+      }
+    }
+  }
   return {};
 }
 
 nlohmann::json ToJson(const RankConfig& c) {
   // `threads` is left out on purpose: results do not depend on it.
-  return {{"env", sim::ToJson(c.env)},
+  nlohmann::json j = {{"env", sim::ToJson(c.env)},
           {"mcts", ToJson(c.mcts)},
           {"tracks", {{"seed", c.seed0}, {"count", c.tracks}}},
           {"adaptive", c.adaptive},
           {"adaptive_round", c.adaptive_round},
           {"adaptive_verify", c.adaptive_verify},
           {"references", c.references}};
+  if (c.ladder) j["ladder"] = ToJson(*c.ladder);
+  return j;
 }
 
 Result<RankConfig> RankConfigFromJson(const nlohmann::json& j, const RankConfig& base) {
@@ -60,11 +76,16 @@ Result<RankConfig> RankConfigFromJson(const nlohmann::json& j, const RankConfig&
   if (s) s = r.Bool("adaptive_verify", c.adaptive_verify);
   if (s) s = r.Bool("references", c.references);
   if (!s) return std::unexpected(s.error());
+  if (r.Has("ladder")) {
+    auto ladder = LadderConfigFromJson(j.at("ladder"));
+    if (!ladder) return std::unexpected(ladder.error());
+    c.ladder = *ladder;
+  }
   if (j.is_object()) {
     for (auto it = j.begin(); it != j.end(); ++it) {
       const std::string& key = it.key();
       if (key != "env" && key != "mcts" && key != "tracks" && key != "adaptive" &&
-          key != "adaptive_round" && key != "adaptive_verify" && key != "references") {
+          key != "adaptive_round" && key != "adaptive_verify" && key != "references" && key != "ladder") {
         return FieldError(key, "unknown key");
       }
     }
@@ -73,6 +94,15 @@ Result<RankConfig> RankConfigFromJson(const nlohmann::json& j, const RankConfig&
   }
   if (auto v = c.Validate(); !v) return std::unexpected(v.error());
   return c;
+}
+
+nlohmann::json ToJson(const RankedRow& row, bool detail) {
+  nlohmann::json j = sim::ToJson(row.stats, detail);
+  j["rank"] = row.rank;
+  j["separated_from_next"] = row.separated_from_next;
+  j["abs_d_separated_from_next"] = row.abs_d_separated_from_next;
+  j["settled_early"] = row.settled_early;
+  return j;
 }
 
 nlohmann::json ToJson(const NonFiniteReward& f, std::uint64_t track_seed) {
@@ -97,14 +127,7 @@ nlohmann::json ToJson(const NonFiniteReward& f, std::uint64_t track_seed) {
 
 nlohmann::json ToJson(const RankReport& report, bool detail) {
   nlohmann::json ranking = nlohmann::json::array();
-  for (const RankedRow& row : report.ranking) {
-    nlohmann::json j = sim::ToJson(row.stats, detail);
-    j["rank"] = row.rank;
-    j["separated_from_next"] = row.separated_from_next;
-    j["abs_d_separated_from_next"] = row.abs_d_separated_from_next;
-    j["settled_early"] = row.settled_early;
-    ranking.push_back(std::move(j));
-  }
+  for (const RankedRow& row : report.ranking) ranking.push_back(ToJson(row, detail));
   nlohmann::json references = nlohmann::json::array();
   for (const sim::PolicyStats& s : report.references) {
     nlohmann::json j = sim::ToJson(s, detail);
@@ -127,7 +150,7 @@ nlohmann::json ToJson(const RankReport& report, bool detail) {
   for (const FailedCandidate& f : report.failed) {
     failed.push_back({{"name", f.name}, {"error", ToJson(f.error, f.track_seed)}});
   }
-  return {{"ranking", ranking},
+  nlohmann::json out = {{"ranking", ranking},
           {"failed", failed},
           {"references", references},
           {"adaptive", adaptive},
@@ -135,6 +158,8 @@ nlohmann::json ToJson(const RankReport& report, bool detail) {
           {"wall_s", report.wall_s},
           {"candidate_cpu_s", report.candidate_cpu_s},
           {"sim_steps", report.sim_steps}};
+  if (report.ladder) out["ladder"] = ToJson(*report.ladder, detail);
+  return out;
 }
 
 }  // namespace ra::mcts

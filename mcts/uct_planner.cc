@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/check.h"
+#include "sim/pure_pursuit.h"
 
 namespace ra::mcts {
 namespace {
@@ -185,13 +186,47 @@ int UctPlanner::Expand(int leaf) {
   return tree_.AddChild(leaf, action, work_->state(), out.reward, out.terminated || out.truncated);
 }
 
+int UctPlanner::GreedyAction() {
+  // Try each action for one step from the current state; keep the smallest |d| that
+  // stays in the lane (hold first, so ties hold). The probes are simulator steps too.
+  const sim::EnvState from = work_->state();
+  int best = sim::kHoldAction;
+  double best_d = INFINITY;
+  for (int a : {sim::kHoldAction, 0, 2}) {
+    work_->Restore(from);
+    const sim::StepOutcome out = work_->Advance(a);
+    ++sim_steps_;
+    const double d = out.terminated ? INFINITY : std::abs(work_->state().d);
+    if (d < best_d) {
+      best_d = d;
+      best = a;
+    }
+  }
+  work_->Restore(from);
+  return best;
+}
+
+int UctPlanner::RolloutAction() {
+  switch (config_.rollout) {
+    case RolloutPolicy::kRandom:
+      return static_cast<int>(rng_.Below(sim::kNumActions));
+    case RolloutPolicy::kHold:
+      return sim::kHoldAction;
+    case RolloutPolicy::kPurePursuit:
+      return sim::PurePursuitAction(*work_);
+    case RolloutPolicy::kGreedy:
+      return GreedyAction();
+  }
+  return sim::kHoldAction;
+}
+
 double UctPlanner::Rollout(int steps) {
   // Actions are recorded so a non-finite return can be traced to its transition
   // afterwards, instead of checking (and copying the state) on every step.
   rollout_actions_.clear();
   double ret = 0, discount = 1;
   for (int h = 0; h < steps && !work_->done(); ++h) {
-    const int action = static_cast<int>(rng_.Below(sim::kNumActions));
+    const int action = RolloutAction();
     rollout_actions_.push_back(action);
     const sim::StepOutcome out = work_->Advance(action);
     ++sim_steps_;

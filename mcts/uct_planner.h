@@ -8,7 +8,7 @@
 // with r̄ the mean discounted return backed up through the child, N the parent's visits
 // and n_i the child's. Unvisited children are tried first (in a seeded random order).
 // Each iteration: select (descend by UCT while fully expanded) → expand (one new child)
-// → rollout (uniformly random actions) → backup (a node's value is its incoming
+// → rollout (uniformly random actions by default; `rollout` picks another policy) → backup (a node's value is its incoming
 // transition's reward + γ × the value below it; a terminal node's future is 0).
 //
 // H (`depth`) bounds the whole lookahead from the current decision: a node H steps below
@@ -87,6 +87,8 @@ class UctPlanner {
   double InvSqrt(std::int64_t n) const;
   int Expand(int leaf);
   double Rollout(int steps);
+  int RolloutAction();
+  int GreedyAction();
   double Normalized(double value) const;
   void PrepareRoot(const sim::EnvState& state);
   // Records the failure of transition `action` from `before` (re-simulated for its vars).

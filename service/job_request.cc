@@ -99,7 +99,12 @@ Result<nlohmann::json> WinnerOf(const nlohmann::json& from, Store& store) {
       result["ranking"].empty()) {
     return MakeError(ErrorKind::kInternal, "bad_rank_result", "the rank job's stored result has no ranking");
   }
-  const std::string winner = result["ranking"][0].value("name", "");
+  // A ladder's winner is the first of its order (the area over all levels), not the
+  // easiest level's.
+  const bool ladder = result.contains("ladder") && result["ladder"].contains("order") &&
+                      result["ladder"]["order"].is_array() && !result["ladder"]["order"].empty();
+  const std::string winner =
+      ladder ? result["ladder"]["order"][0].get<std::string>() : result["ranking"][0].value("name", "");
   for (const auto& r : config.value("rewards", nlohmann::json::array())) {
     if (r.value("name", "") == winner) return r;
   }

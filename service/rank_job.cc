@@ -45,6 +45,13 @@ class RankKind final : public JobKind {
       return std::unexpected(s.error());
     }
     if (auto s = CapAt(config->mcts.depth, limits.max_rollout_depth, "mcts.depth"); !s) return std::unexpected(s.error());
+    if (config->ladder && config->ladder->axis == mcts::LadderAxis::kIterations) {
+      for (double level : config->ladder->levels) {
+        if (auto s = CapAt(static_cast<int>(level), limits.max_iterations, "ladder.levels"); !s) {
+          return std::unexpected(s.error());
+        }
+      }
+    }
     if (auto s = CapAt(config->env.max_steps, limits.max_episode_steps, "env.max_steps"); !s) {
       return std::unexpected(s.error());
     }

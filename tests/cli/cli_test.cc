@@ -163,6 +163,30 @@ TEST(Cli, RankTreeAtWithHorizonOneShowsRootChildMeansEqualToTheirRewards) {
   }
 }
 
+TEST(Cli, RankLadderPrintsTheLadderObjectNextToTheUsualFields) {
+  const Output o = RunCli("rank " + Specs() + "paper_r1.rwd " + Specs() + "paper_r4.rwd --ladder speed=10,30,50 "
+                          "--tracks 2 --iterations 10 --max-steps 40 --json");
+  ASSERT_EQ(o.exit_code, 0);
+  const auto j = nlohmann::json::parse(o.out);
+  EXPECT_EQ(j["ranking"].size(), 2u);
+  const auto& ladder = j["ladder"];
+  EXPECT_EQ(ladder["axis"], "speed");
+  EXPECT_EQ(ladder["levels"], (nlohmann::json{10.0, 30.0, 50.0}));
+  ASSERT_EQ(ladder["candidates"].size(), 2u);
+  ASSERT_EQ(ladder["order"].size(), 2u);
+  for (const auto& c : ladder["candidates"]) {
+    for (const char* key : {"name", "auc", "auc_ci95", "hardest_passed", "levels"}) EXPECT_TRUE(c.contains(key)) << key;
+    EXPECT_EQ(c["levels"].size(), 3u);
+  }
+  const Output table = RunCli("rank " + Specs() + "paper_r1.rwd --ladder iterations=5,20 --tracks 1 --max-steps 20");
+  ASSERT_EQ(table.exit_code, 0);
+  EXPECT_NE(table.out.find("ladder over iterations"), std::string::npos);
+  const Output bad = RunCli("rank " + Specs() + "paper_r1.rwd --ladder speed=30,10", true);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.out.find("ladder.levels"), std::string::npos);
+  EXPECT_EQ(RunCli("rank " + Specs() + "paper_r1.rwd --rollout smart").exit_code, 2);
+}
+
 TEST(Cli, RankEndsOnATerminalHeavySimStepBudget) {
   const Output o = RunCli("rank " + Specs() + "paper_r3.rwd --tracks 1 --max-steps 5 --budget-steps 100 --json");
   ASSERT_EQ(o.exit_code, 0);

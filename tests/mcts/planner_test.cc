@@ -290,6 +290,49 @@ TEST(UctPlanner, ReplayFromRootGivesTheSameSearchAsClonePerNode) {
   EXPECT_GT(replay.sim_steps(), clone.sim_steps());  // replay pays for the path
 }
 
+// The rollout policy plays out every leaf: hold and pure pursuit are deterministic, so a
+// leaf's rollout return does not depend on the RNG; greedy probes all three actions
+// before each step (and counts those simulator steps).
+TEST(UctPlanner, RolloutPoliciesPlayOutLeavesAndCountTheirSteps) {
+  sim::EnvConfig env_config;
+  sim::LaneEnv env = sim::LaneEnv::ForSeed(4, env_config, Reward("off_track ? -10 : 1 - abs(d)"));
+  std::int64_t steps[4] = {};
+  int i = 0;
+  for (RolloutPolicy p : {RolloutPolicy::kRandom, RolloutPolicy::kHold, RolloutPolicy::kPurePursuit,
+                          RolloutPolicy::kGreedy}) {
+    MctsConfig config;
+    config.iterations = 1;  // one expansion and one rollout of H − 1 steps
+    config.rollout = p;
+    UctPlanner planner(config);
+    planner.BeginEpisode(env, 1);
+    planner.Search(env);
+    steps[i++] = planner.sim_steps();
+  }
+  // Random steering and holding leave this track's lane within the horizon (the episode
+  // then ends the rollout); pure pursuit stays for all 1 + 29 steps.
+  EXPECT_LT(steps[0], 30);
+  EXPECT_LT(steps[1], 30);
+  EXPECT_EQ(steps[2], 30);
+  EXPECT_EQ(steps[3], 1 + 29 * 4);  // 3 probes + the step taken
+  // Two hold-rollout planners seeded differently agree on the root children's values
+  // once each child is expanded (values depend on the rollout policy only).
+  MctsConfig hold;
+  hold.iterations = 3;
+  hold.rollout = RolloutPolicy::kHold;
+  UctPlanner a(hold), b(hold);
+  a.BeginEpisode(env, 1);
+  b.BeginEpisode(env, 99);
+  a.Search(env);
+  b.Search(env);
+  for (int action = 0; action < sim::kNumActions; ++action) {
+    const int ca = a.tree().root().children[static_cast<std::size_t>(action)];
+    const int cb = b.tree().root().children[static_cast<std::size_t>(action)];
+    ASSERT_NE(ca, kNoNode);
+    ASSERT_NE(cb, kNoNode);
+    EXPECT_EQ(a.tree().node(ca).MeanValue(), b.tree().node(cb).MeanValue());
+  }
+}
+
 TEST(MctsConfig, RoundTripsAndRejectsBadValues) {
   MctsConfig c;
   c.iterations = 77;
@@ -309,6 +352,13 @@ TEST(MctsConfig, RoundTripsAndRejectsBadValues) {
   ASSERT_TRUE(reuse);
   EXPECT_TRUE(reuse->reuse);
   EXPECT_FALSE(MctsConfigFromJson({{"reuse", 1}}));
+  auto greedy = MctsConfigFromJson({{"rollout", "greedy"}});
+  ASSERT_TRUE(greedy);
+  EXPECT_EQ(greedy->rollout, RolloutPolicy::kGreedy);
+  EXPECT_EQ(ToJson(*greedy)["rollout"], "greedy");
+  auto rollout = MctsConfigFromJson({{"rollout", "smart"}});
+  ASSERT_FALSE(rollout);
+  EXPECT_EQ(rollout.error().field, "mcts.rollout");
   auto unknown = MctsConfigFromJson({{"iters", 5}});
   ASSERT_FALSE(unknown);
   EXPECT_EQ(unknown.error().field, "mcts.iters");

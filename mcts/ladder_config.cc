@@ -1,0 +1,140 @@
+#include "mcts/ladder_config.h"
+
+#include <charconv>
+#include <cmath>
+#include <numeric>
+
+#include <fmt/format.h>
+
+#include "common/json_reader.h"
+#include "mcts/mcts_config.h"
+
+namespace ra::mcts {
+namespace {
+
+constexpr std::pair<LadderAxis, std::string_view> kAxes[] = {
+    {LadderAxis::kSpeed, "speed"},
+    {LadderAxis::kIterations, "iterations"},
+    {LadderAxis::kLaneHalfWidth, "lane_half_width"},
+};
+
+Result<LadderAxis> AxisFromName(std::string_view name) {
+  for (const auto& [axis, n] : kAxes) {
+    if (n == name) return axis;
+  }
+  return FieldError("ladder.axis", "must be \"speed\", \"iterations\" or \"lane_half_width\", got \"" +
+                                       std::string(name) + "\"");
+}
+
+}  // namespace
+
+std::string_view AxisName(LadderAxis axis) {
+  for (const auto& [a, n] : kAxes) {
+    if (a == axis) return n;
+  }
+  return "speed";
+}
+
+Status LadderConfig::Validate() const {
+  const int n = static_cast<int>(levels.size());
+  if (n < 2 || n > kMaxLadderLevels) {
+    return FieldError("ladder.levels", fmt::format("needs 2 to {} levels, got {}", kMaxLadderLevels, n));
+  }
+  for (int i = 0; i < n; ++i) {
+    const double v = levels[static_cast<std::size_t>(i)];
+    if (!std::isfinite(v) || v <= 0) {
+      return FieldError("ladder.levels", fmt::format("level {} must be a positive number, got {}", i + 1, v));
+    }
+    if (axis == LadderAxis::kIterations && (v != std::floor(v) || v > kMaxIterations)) {
+      return FieldError("ladder.levels",
+                        fmt::format("iterations levels must be whole numbers in [1, {}], got {}", kMaxIterations, v));
+    }
+    if (i == 0) continue;
+    const double prev = levels[static_cast<std::size_t>(i - 1)];
+    const bool ordered = axis == LadderAxis::kLaneHalfWidth ? v < prev : v > prev;
+    if (!ordered) {
+      return FieldError("ladder.levels",
+                        axis == LadderAxis::kLaneHalfWidth
+                            ? "lane_half_width levels must be strictly decreasing (easy to hard)"
+                            : fmt::format("{} levels must be strictly increasing", AxisName(axis)));
+    }
+  }
+  return {};
+}
+
+std::vector<int> LadderConfig::DifficultyOrder() const {
+  std::vector<int> order(levels.size());
+  std::iota(order.begin(), order.end(), 0);
+  // More iterations make the task easier: their list runs hard → easy.
+  if (axis == LadderAxis::kIterations) std::reverse(order.begin(), order.end());
+  return order;
+}
+
+Result<LadderConfig> ParseLadder(std::string_view text) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string_view::npos) {
+    return FieldError("ladder", "expected AXIS=L1,L2,... (e.g. speed=10,20,30), got \"" + std::string(text) + "\"");
+  }
+  LadderConfig ladder;
+  auto axis = AxisFromName(text.substr(0, eq));
+  if (!axis) return std::unexpected(axis.error());
+  ladder.axis = *axis;
+  std::string_view rest = text.substr(eq + 1);
+  while (true) {
+    const std::size_t comma = rest.find(',');
+    const std::string item(rest.substr(0, comma));
+    double v = 0;
+    const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
+    if (item.empty() || ec != std::errc() || end != item.data() + item.size()) {
+      return FieldError("ladder.levels", "\"" + item + "\" is not a number");
+    }
+    ladder.levels.push_back(v);
+    if (comma == std::string_view::npos) break;
+    rest = rest.substr(comma + 1);
+  }
+  if (auto v = ladder.Validate(); !v) return std::unexpected(v.error());
+  return ladder;
+}
+
+nlohmann::json ToJson(const LadderConfig& ladder) {
+  nlohmann::json levels = nlohmann::json::array();
+  for (double v : ladder.levels) {
+    if (ladder.axis == LadderAxis::kIterations) {
+      levels.push_back(static_cast<int>(v));
+    } else {
+      levels.push_back(v);
+    }
+  }
+  return {{"axis", AxisName(ladder.axis)}, {"levels", levels}, {"early_stop", ladder.early_stop}};
+}
+
+Result<LadderConfig> LadderConfigFromJson(const nlohmann::json& j) {
+  if (!j.is_object()) return FieldError("ladder", "must be an object {\"axis\", \"levels\"}");
+  LadderConfig ladder;
+  JsonReader r(j, "ladder");
+  std::string axis;
+  Status s = r.String("axis", axis);
+  if (s) s = r.Bool("early_stop", ladder.early_stop);
+  if (!s) return std::unexpected(s.error());
+  if (!j.contains("axis")) return FieldError("ladder.axis", "is required");
+  if (!j.contains("levels") || !j.at("levels").is_array()) {
+    return FieldError("ladder.levels", "is required: an array of numbers");
+  }
+  for (const auto& v : j.at("levels")) {
+    if (!v.is_number()) return FieldError("ladder.levels", "must hold numbers only");
+    ladder.levels.push_back(v.get<double>());
+    if (static_cast<int>(ladder.levels.size()) > kMaxLadderLevels) break;  // Validate names the cap
+  }
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (it.key() != "axis" && it.key() != "levels" && it.key() != "early_stop") {
+      return FieldError("ladder." + it.key(), "unknown key");
+    }
+  }
+  auto a = AxisFromName(axis);
+  if (!a) return std::unexpected(a.error());
+  ladder.axis = *a;
+  if (auto v = ladder.Validate(); !v) return std::unexpected(v.error());
+  return ladder;
+}
+
+}  // namespace ra::mcts
