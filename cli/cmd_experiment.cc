@@ -22,10 +22,12 @@
 #include "cli/command_registry.h"
 #include "cli/experiment_agents.h"
 #include "cli/experiment_compare.h"
+#include "cli/experiment_ladder.h"
 #include "cli/progress_bar.h"
 #include "cli/spec_files.h"
 #include "common/check.h"
 #include "common/parallel.h"
+#include "mcts/ladder_config.h"
 #include "mcts/rank.h"
 
 namespace ra::cli {
@@ -44,7 +46,49 @@ struct ExperimentArgs {
   int max_steps = 1000;
   int threads = 0;
   std::string command_line;
+  // The ladder study (cli/experiment_ladder.h) runs when --ladder is given.
+  std::string ladder;
+  std::string budget_ladder = "iterations=5,10,20,50,200";
+  std::vector<std::int64_t> dqn_checkpoints = {25000, 50000, 100000, 200000};
+  double budget_speed = 10.0;
+  std::vector<std::string> spec_files;
+  int bootstrap = 1000;
 };
+
+int RunLadder(const ExperimentArgs& a) {
+  LadderStudyArgs s;
+  auto speed = mcts::ParseLadder(a.ladder);
+  auto budget = mcts::ParseLadder(a.budget_ladder);
+  if (!speed || !budget) {
+    const Error& e = speed ? budget.error() : speed.error();
+    std::fprintf(stderr, "error: %s: %s\n", e.field.c_str(), e.message.c_str());
+    return kExitUsage;
+  }
+  if (speed->axis != mcts::LadderAxis::kSpeed || budget->axis != mcts::LadderAxis::kIterations) {
+    std::fprintf(stderr, "error: --ladder must be a speed ladder and --budget-ladder an iterations ladder\n");
+    return kExitUsage;
+  }
+  s.speed_ladder = *speed;
+  s.budget_ladder = *budget;
+  s.specs = a.spec_files;
+  if (s.specs.empty()) {
+    for (int r = 1; r <= 5; ++r) s.specs.push_back(a.specs_dir + "/paper_r" + std::to_string(r) + ".rwd");
+  }
+  s.out_dir = a.out_dir;
+  s.dqn_checkpoints = a.dqn_checkpoints;
+  s.budget_speed = a.budget_speed;
+  s.tracks = a.tracks;
+  s.seed0 = a.seed0;
+  s.dqn_steps = a.dqn_steps;
+  s.train_seeds = a.train_seeds;
+  s.variant = a.variants.front();
+  s.iterations = a.iterations;
+  s.max_steps = a.max_steps;
+  s.threads = a.threads;
+  s.bootstrap = a.bootstrap;
+  s.command_line = a.command_line;
+  return RunLadderStudy(s);
+}
 
 std::string Tau(double t) { return std::isnan(t) ? "undefined" : fmt::format("{:+.2f}", t); }
 
@@ -421,6 +465,15 @@ CommandRegistrar reg("experiment", [](CLI::App& app, CliContext& ctx) {
   ra->add_option("--iterations", a->iterations, "MCTS iterations per decision");
   ra->add_option("--max-steps", a->max_steps, "Episode step limit (training and evaluation)");
   ra->add_option("--threads", a->threads, "Threads (0 = all cores)");
+  ra->add_option("--specs", a->spec_files, "Reward spec files (default: the five paper rewards)");
+  ra->add_option("--ladder", a->ladder,
+                 "Run the ladder study over this speed ladder (e.g. speed=10,30,50): DQN agents trained at "
+                 "every level, tau per level and on the areas");
+  ra->add_option("--budget-ladder", a->budget_ladder, "Ladder study: MCTS iterations ladder");
+  ra->add_option("--dqn-checkpoints", a->dqn_checkpoints, "Ladder study: DQN training budgets, steps")
+      ->delimiter(',');
+  ra->add_option("--budget-speed", a->budget_speed, "Ladder study: speed of the budget comparison, m/s");
+  ra->add_option("--bootstrap", a->bootstrap, "Ladder study: bootstrap resamples for the tau intervals");
   ra->callback([a, &ctx, ra] {
     a->command_line = "rewardaudit experiment ranking-agreement";
     for (const CLI::Option* o : ra->get_options()) {
@@ -430,7 +483,7 @@ CommandRegistrar reg("experiment", [](CLI::App& app, CliContext& ctx) {
       for (const std::string& r : o->results()) joined += (joined.empty() ? "" : ",") + r;
       a->command_line += " " + joined;
     }
-    ctx.exit_code = RunExperiment(*a);
+    ctx.exit_code = a->ladder.empty() ? RunExperiment(*a) : RunLadder(*a);
   });
 });
 

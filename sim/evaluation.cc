@@ -19,6 +19,7 @@ PolicyStats Summarize(std::string name, const std::vector<EpisodeResult>& episod
     s.seeds.push_back(e.seed);
     s.steps.push_back(e.steps);
     s.returns.push_back(e.total_reward);
+    s.abs_d.push_back(e.mean_abs_d);
     s.sim_steps += e.sim_steps;
     successes += e.off_track ? 0 : 1;
     sum_d += e.mean_abs_d;
@@ -52,6 +53,7 @@ nlohmann::json ToJson(const PolicyStats& s, bool detail) {
     j["seeds"] = s.seeds;
     j["steps"] = s.steps;
     j["returns"] = s.returns;
+    j["abs_d"] = s.abs_d;
   }
   return j;
 }

@@ -35,6 +35,7 @@ struct PolicyStats {
   std::vector<std::uint64_t> seeds;  // per episode, in seed order
   std::vector<double> steps;         // per episode steps, aligned with `seeds`
   std::vector<double> returns;       // per episode returns
+  std::vector<double> abs_d;         // per episode mean |d|, m
 };
 
 // Summary of episodes (given in seed order).

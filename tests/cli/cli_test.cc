@@ -195,6 +195,48 @@ TEST(Cli, RankEndsOnATerminalHeavySimStepBudget) {
 
 // A cut-down ranking-agreement run: both DQN variants, two speeds, the documented files and
 // self-consistent statistics (the orders are permutations, τ agrees with its pair counts).
+// The ladder study on a tiny grid and any spec files: τ per level and on the areas with
+// their bootstrap intervals, both ladders' MCTS objects and the compute figures.
+TEST(Cli, LadderStudyWritesTauPerLevelWithIntervalsForTheGivenSpecs) {
+  const auto dir = TempDir("ladderstudy");
+  const std::string own = (dir / "centering.rwd").string();
+  std::ofstream(own) << "off_track ? -10 : 1 - abs(d)\n";
+  const Output o = RunCli("experiment ranking-agreement --specs " + Specs() + "paper_r1.rwd " + Specs() +
+                          "paper_r4.rwd " + own + " --ladder speed=10,30 --budget-ladder iterations=5,10 " +
+                          "--dqn-checkpoints 1000,2000 --dqn-steps 2000 --train-seeds 2 --tracks 3 --iterations 8 " +
+                          "--max-steps 40 --bootstrap 100 --threads 2 --out-dir " + dir.string());
+  ASSERT_EQ(o.exit_code, 0) << o.out;
+  std::ifstream in(dir / "results.json");
+  ASSERT_TRUE(in.good());
+  const auto j = nlohmann::json::parse(in);
+  const auto& levels = j["speed_ladder"]["per_level"];
+  ASSERT_EQ(levels.size(), 2u);
+  auto sorted = [](std::vector<std::string> v) {
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  const std::vector<std::string> three = {"centering", "paper_r1", "paper_r4"};
+  for (const auto& l : levels) {
+    EXPECT_EQ(sorted(l["mcts_order"].get<std::vector<std::string>>()), three);
+    EXPECT_EQ(sorted(l["dqn_order"].get<std::vector<std::string>>()), three);
+    EXPECT_EQ(l["concordant"].get<int>() + l["discordant"].get<int>(), 3);
+    const double tau = l["tau_orders"].get<double>();
+    EXPECT_DOUBLE_EQ(tau, (l["concordant"].get<int>() - l["discordant"].get<int>()) / 3.0);
+    EXPECT_LE(l["tau_orders_ci95"][0].get<double>(), l["tau_orders_ci95"][1].get<double>());
+    EXPECT_GE(l["tau_orders_ci95"][0].get<double>(), -1.0);
+    EXPECT_LE(l["tau_orders_ci95"][1].get<double>(), 1.0);
+  }
+  EXPECT_EQ(levels[1]["speed"], 30.0);
+  EXPECT_TRUE(j["speed_ladder"]["areas"].contains("tau_orders"));
+  EXPECT_EQ(j["speed_ladder"]["mcts_ladder"]["axis"], "speed");
+  EXPECT_EQ(j["budget_ladder"]["mcts_ladder"]["axis"], "iterations");
+  EXPECT_EQ(j["budget_ladder"]["mcts_ladder"]["candidates"].size(), 3u);
+  EXPECT_GT(j["compute"]["dqn_training_env_steps"].get<std::int64_t>(), 0);
+  // 3 rewards × 2 seeds at 2 speeds (2000 steps) and at the 1000-step budget.
+  EXPECT_EQ(j["compute"]["dqn_training_env_steps"].get<std::int64_t>(), 3 * 2 * (2000 * 2 + 1000));
+  EXPECT_EQ(RunCli("experiment ranking-agreement --ladder iterations=5,10 --out-dir " + dir.string()).exit_code, 2);
+}
+
 TEST(Cli, ExperimentWritesBothOrdersAndKendallTau) {
   const auto dir = TempDir("experiment");
   const Output o = RunCli("experiment ranking-agreement --specs-dir " + Specs() + " --out-dir " +
