@@ -53,6 +53,7 @@ struct ExperimentArgs {
   double budget_speed = 10.0;
   std::vector<std::string> spec_files;
   int bootstrap = 1000;
+  std::vector<std::string> rollouts = {"random"};
 };
 
 int RunLadder(const ExperimentArgs& a) {
@@ -86,6 +87,15 @@ int RunLadder(const ExperimentArgs& a) {
   s.max_steps = a.max_steps;
   s.threads = a.threads;
   s.bootstrap = a.bootstrap;
+  s.rollouts.clear();
+  for (const std::string& name : a.rollouts) {
+    auto r = mcts::RolloutFromName(name);
+    if (!r) {
+      std::fprintf(stderr, "error: --rollouts: %s\n", r.error().message.c_str());
+      return kExitUsage;
+    }
+    s.rollouts.push_back(*r);
+  }
   s.command_line = a.command_line;
   return RunLadderStudy(s);
 }
@@ -473,6 +483,9 @@ CommandRegistrar reg("experiment", [](CLI::App& app, CliContext& ctx) {
   ra->add_option("--dqn-checkpoints", a->dqn_checkpoints, "Ladder study: DQN training budgets, steps")
       ->delimiter(',');
   ra->add_option("--budget-speed", a->budget_speed, "Ladder study: speed of the budget comparison, m/s");
+  ra->add_option("--rollouts", a->rollouts,
+                 "Ladder study: MCTS rollout policies compared against the same agents (first = main)")
+      ->delimiter(',');
   ra->add_option("--bootstrap", a->bootstrap, "Ladder study: bootstrap resamples for the tau intervals");
   ra->callback([a, &ctx, ra] {
     a->command_line = "rewardaudit experiment ranking-agreement";

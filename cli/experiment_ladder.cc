@@ -257,6 +257,16 @@ std::string MeansTable(const std::vector<std::string>& names, const std::vector<
   return t;
 }
 
+// The MCTS side for one rollout policy, and its agreement with the DQN side.
+struct MctsSide {
+  std::string rollout;
+  std::vector<LevelScores> speed, budget;
+  nlohmann::json speed_ladder, budget_ladder;
+  double speed_cpu_s = 0, budget_cpu_s = 0, one_ranking_cpu_s = 0;
+  std::vector<TauCi> per_level;
+  TauCi areas, budget_tau;
+};
+
 }  // namespace
 
 int RunLadderStudy(const LadderStudyArgs& a) {
@@ -283,8 +293,8 @@ int RunLadderStudy(const LadderStudyArgs& a) {
   const double max_steps = a.max_steps;
   const double cpu_start = ProcessCpuSeconds();
 
-  // --- MCTS: the speed ladder and the budget ladder, full grid (no early stop: the
-  // agreement needs every level of every reward).
+  // --- MCTS, per rollout policy: the speed ladder and the budget ladder, full grid (no
+  // early stop: the agreement needs every level of every reward).
   mcts::RankConfig rc;
   rc.env.max_steps = a.max_steps;
   rc.seed0 = a.seed0;
@@ -292,36 +302,44 @@ int RunLadderStudy(const LadderStudyArgs& a) {
   rc.threads = a.threads;
   rc.mcts.iterations = a.iterations;
   rc.references = false;
-  const auto rank = [&](mcts::LadderConfig ladder, double speed, const std::string& what) {
-    mcts::RankConfig c = rc;
-    c.env.speed = speed;
-    ladder.early_stop = false;
-    c.ladder = ladder;
-    ProgressBar bar("MCTS " + what);
-    RunControl control;
-    control.on_progress = bar.Callback();
-    return mcts::Rank(candidates, c, control);
-  };
-  double cpu0 = ProcessCpuSeconds();
-  auto speed_rank = rank(a.speed_ladder, rc.env.speed, "speed ladder");
-  if (!speed_rank) {
-    std::fprintf(stderr, "error: %s\n", speed_rank.error().message.c_str());
-    return kExitFailure;
+  std::vector<MctsSide> sides;
+  for (mcts::RolloutPolicy rollout : a.rollouts) {
+    rc.mcts.rollout = rollout;
+    const std::string name(mcts::RolloutName(rollout));
+    const auto rank = [&](mcts::LadderConfig ladder, double speed, const std::string& what) {
+      mcts::RankConfig c = rc;
+      c.env.speed = speed;
+      ladder.early_stop = false;
+      c.ladder = ladder;
+      ProgressBar bar("MCTS (" + name + " rollouts) " + what);
+      RunControl control;
+      control.on_progress = bar.Callback();
+      return mcts::Rank(candidates, c, control);
+    };
+    MctsSide side;
+    side.rollout = name;
+    double cpu0 = ProcessCpuSeconds();
+    auto speed_rank = rank(a.speed_ladder, rc.env.speed, "speed ladder");
+    side.speed_cpu_s = ProcessCpuSeconds() - cpu0;
+    cpu0 = ProcessCpuSeconds();
+    auto budget_rank = rank(a.budget_ladder, a.budget_speed, "budget ladder");
+    side.budget_cpu_s = ProcessCpuSeconds() - cpu0;
+    if (!speed_rank || !budget_rank) {
+      std::fprintf(stderr, "error: %s\n", (speed_rank ? budget_rank : speed_rank).error().message.c_str());
+      return kExitFailure;
+    }
+    if (!speed_rank->failed.empty() || !budget_rank->failed.empty()) {
+      std::fprintf(stderr, "error: a reward is not finite (rank it for details)\n");
+      return kExitFailure;
+    }
+    side.speed = MctsLevels(*speed_rank->ladder, names);
+    side.budget = MctsLevels(*budget_rank->ladder, names);
+    side.speed_ladder = mcts::ToJson(*speed_rank->ladder);
+    side.budget_ladder = mcts::ToJson(*budget_rank->ladder);
+    side.one_ranking_cpu_s = speed_rank->ladder->levels[0]->candidate_cpu_s;
+    sides.push_back(std::move(side));
   }
-  const double mcts_speed_cpu = ProcessCpuSeconds() - cpu0;
-  cpu0 = ProcessCpuSeconds();
-  auto budget_rank = rank(a.budget_ladder, a.budget_speed, "budget ladder");
-  if (!budget_rank) {
-    std::fprintf(stderr, "error: %s\n", budget_rank.error().message.c_str());
-    return kExitFailure;
-  }
-  const double mcts_budget_cpu = ProcessCpuSeconds() - cpu0;
-  if (!speed_rank->failed.empty() || !budget_rank->failed.empty()) {
-    std::fprintf(stderr, "error: a reward is not finite (rank it for details)\n");
-    return kExitFailure;
-  }
-  const std::vector<LevelScores> mcts_speed = MctsLevels(*speed_rank->ladder, names);
-  const std::vector<LevelScores> mcts_budget = MctsLevels(*budget_rank->ladder, names);
+  rc.mcts.rollout = a.rollouts.front();
 
   // --- DQN: agents trained at every speed level, and at the budget speed with every
   // training budget (the speed ladder's agents are reused where they match).
@@ -363,29 +381,38 @@ int RunLadderStudy(const LadderStudyArgs& a) {
     dqn_budget.push_back(std::move(level->scores));
   }
 
-  // --- Agreement with bootstrap CIs over tracks and training seeds.
+  // --- Agreement with bootstrap CIs over tracks and training seeds, per rollout policy.
   const int n_levels = static_cast<int>(a.speed_ladder.levels.size());
-  std::vector<TauCi> per_level;
-  for (int l = 0; l < n_levels; ++l) {
-    per_level.push_back(BootstrapTau(names, a.tracks, a.train_seeds, a.bootstrap, MixSeed(a.seed0, 100 + l),
-                                     [&](const Draw& sd, const Draw& tr) {
-                                       return std::make_pair(OneLevel(mcts_speed[l], sd, tr, max_steps),
-                                                             OneLevel(dqn_speed[l], sd, tr, max_steps));
-                                     }));
-  }
-  const TauCi areas = BootstrapTau(names, a.tracks, a.train_seeds, a.bootstrap, MixSeed(a.seed0, 200),
+  for (MctsSide& side : sides) {
+    for (int l = 0; l < n_levels; ++l) {
+      side.per_level.push_back(BootstrapTau(names, a.tracks, a.train_seeds, a.bootstrap, MixSeed(a.seed0, 100 + l),
+                                            [&](const Draw& sd, const Draw& tr) {
+                                              return std::make_pair(OneLevel(side.speed[l], sd, tr, max_steps),
+                                                                    OneLevel(dqn_speed[l], sd, tr, max_steps));
+                                            }));
+    }
+    side.areas = BootstrapTau(names, a.tracks, a.train_seeds, a.bootstrap, MixSeed(a.seed0, 200),
+                              [&](const Draw& sd, const Draw& tr) {
+                                return std::make_pair(AreaScores(side.speed, sd, tr, max_steps),
+                                                      AreaScores(dqn_speed, sd, tr, max_steps));
+                              });
+    side.budget_tau = BootstrapTau(names, a.tracks, a.train_seeds, a.bootstrap, MixSeed(a.seed0, 300),
                                    [&](const Draw& sd, const Draw& tr) {
-                                     return std::make_pair(AreaScores(mcts_speed, sd, tr, max_steps),
-                                                           AreaScores(dqn_speed, sd, tr, max_steps));
+                                     return std::make_pair(AreaScores(side.budget, sd, tr, max_steps),
+                                                           AreaScores(dqn_budget, sd, tr, max_steps));
                                    });
-  const TauCi budget = BootstrapTau(names, a.tracks, a.train_seeds, a.bootstrap, MixSeed(a.seed0, 300),
-                                    [&](const Draw& sd, const Draw& tr) {
-                                      return std::make_pair(AreaScores(mcts_budget, sd, tr, max_steps),
-                                                            AreaScores(dqn_budget, sd, tr, max_steps));
-                                    });
+  }
+  const MctsSide& main_side = sides.front();
+  const std::vector<LevelScores>& mcts_speed = main_side.speed;
+  const std::vector<LevelScores>& mcts_budget = main_side.budget;
+  const std::vector<TauCi>& per_level = main_side.per_level;
+  const TauCi& areas = main_side.areas;
+  const TauCi& budget = main_side.budget_tau;
   const double total_cpu = ProcessCpuSeconds() - cpu_start;
-  const double mcts_cpu = mcts_speed_cpu + mcts_budget_cpu;
-  const double one_ranking_cpu = speed_rank->ladder->levels[0]->candidate_cpu_s;
+  double mcts_cpu = 0;
+  for (const MctsSide& side : sides) mcts_cpu += side.speed_cpu_s + side.budget_cpu_s;
+  const double mcts_speed_cpu = main_side.speed_cpu_s, mcts_budget_cpu = main_side.budget_cpu_s;
+  const double one_ranking_cpu = main_side.one_ranking_cpu_s;
   const double one_training_cpu = level_train_cpu.front() / a.train_seeds;  // each reward once
 
   // --- results.json
@@ -394,6 +421,22 @@ int RunLadderStudy(const LadderStudyArgs& a) {
     nlohmann::json j = TauJson(per_level[static_cast<std::size_t>(l)]);
     j["speed"] = a.speed_ladder.levels[static_cast<std::size_t>(l)];
     levels_json.push_back(j);
+  }
+  nlohmann::json rollouts_json = nlohmann::json::object();
+  for (const MctsSide& side : sides) {
+    nlohmann::json lv = nlohmann::json::array();
+    for (int l = 0; l < n_levels; ++l) {
+      nlohmann::json j = TauJson(side.per_level[static_cast<std::size_t>(l)]);
+      j["speed"] = a.speed_ladder.levels[static_cast<std::size_t>(l)];
+      lv.push_back(j);
+    }
+    rollouts_json[side.rollout] = {{"per_level", lv},
+                                   {"areas", TauJson(side.areas)},
+                                   {"budget_areas", TauJson(side.budget_tau)},
+                                   {"speed_ladder_cpu_s", side.speed_cpu_s},
+                                   {"budget_ladder_cpu_s", side.budget_cpu_s},
+                                   {"speed_ladder", side.speed_ladder},
+                                   {"budget_ladder", side.budget_ladder}};
   }
   nlohmann::json budget_levels = nlohmann::json::array();
   for (auto b : a.dqn_checkpoints) budget_levels.push_back(b);
@@ -414,8 +457,9 @@ int RunLadderStudy(const LadderStudyArgs& a) {
         {"mcts", mcts::ToJson(rc.mcts)},
         {"bootstrap_resamples", a.bootstrap}}},
       {"speed_ladder",
-       {{"per_level", levels_json}, {"areas", TauJson(areas)}, {"mcts_ladder", mcts::ToJson(*speed_rank->ladder)}}},
-      {"budget_ladder", {{"areas", TauJson(budget)}, {"mcts_ladder", mcts::ToJson(*budget_rank->ladder)}}},
+       {{"per_level", levels_json}, {"areas", TauJson(areas)}, {"mcts_ladder", main_side.speed_ladder}}},
+      {"budget_ladder", {{"areas", TauJson(budget)}, {"mcts_ladder", main_side.budget_ladder}}},
+      {"rollouts", rollouts_json},
       {"compute",
        {{"mcts_cpu_s", mcts_cpu},
         {"mcts_speed_ladder_cpu_s", mcts_speed_cpu},
@@ -466,10 +510,32 @@ int RunLadderStudy(const LadderStudyArgs& a) {
   md += MeansTable(names, budget_labels, {}, dqn_budget, max_steps, "", "DQN");
   md += fmt::format("\nArea over the iterations ladder (MCTS) against area over the training budgets (DQN): MCTS {} ; "
                     "DQN {} — {}.\n", Join(budget.point.first.names), Join(budget.point.second.names), TauLine(budget));
+  if (sides.size() > 1) {
+    md += "\n## Rollout policies\n\nThe same DQN agents against MCTS with each rollout policy (τ on orders with "
+          "95 % CI):\n\n| rollout | MCTS order by speed-ladder area |";
+    for (const auto& l : speed_labels) md += fmt::format(" τ at {} m/s |", l);
+    md += " τ on areas | τ planning vs learning | MCTS CPU-s |\n|---|---|";
+    for (std::size_t i = 0; i < speed_labels.size(); ++i) md += "---|";
+    md += "---|---|---|\n";
+    for (const MctsSide& side : sides) {
+      const auto cell = [](const TauCi& t) {
+        return fmt::format("{} [{}, {}]", Tau(t.point.orders.tau_b), Tau(t.lo), Tau(t.hi));
+      };
+      md += fmt::format("| {} | {} |", side.rollout, Join(side.areas.point.first.names));
+      for (const TauCi& t : side.per_level) md += " " + cell(t) + " |";
+      md += fmt::format(" {} | {} | {:.1f} |\n", cell(side.areas), cell(side.budget_tau),
+                        side.speed_cpu_s + side.budget_cpu_s);
+    }
+    md += "\nMean steps (mean |d|) of MCTS per rollout policy on the speed ladder:\n\n";
+    for (const MctsSide& side : sides) {
+      md += "*" + side.rollout + "*\n\n" + MeansTable(names, speed_labels, side.speed, {}, max_steps, "MCTS", "") + "\n";
+    }
+  }
   md += "\n## Compute (process CPU seconds)\n\n| side | CPU-s |\n|---|---|\n";
-  md += fmt::format("| MCTS, speed ladder ({} levels × {} rewards × {} tracks) | {:.1f} |\n", n_levels, names.size(),
-                    a.tracks, mcts_speed_cpu);
+  md += fmt::format("| MCTS ({} rollouts), speed ladder ({} levels × {} rewards × {} tracks) | {:.1f} |\n",
+                    main_side.rollout, n_levels, names.size(), a.tracks, mcts_speed_cpu);
   md += fmt::format("| MCTS, budget ladder ({} levels) | {:.1f} |\n", a.budget_ladder.levels.size(), mcts_budget_cpu);
+  if (sides.size() > 1) md += fmt::format("| MCTS, all rollout policies, both ladders | {:.1f} |\n", mcts_cpu);
   md += fmt::format("| DQN training ({} env steps in all) | {:.1f} |\n", train_steps, train_cpu);
   md += fmt::format("| DQN evaluation | {:.1f} |\n", eval_cpu);
   md += fmt::format("| whole study | {:.1f} |\n", total_cpu);

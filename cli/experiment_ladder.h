@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mcts/ladder_config.h"
+#include "mcts/mcts_config.h"
 
 namespace ra::cli {
 
@@ -23,6 +24,8 @@ struct LadderStudyArgs {
   std::int64_t dqn_steps = 200000;
   int train_seeds = 5;
   std::string variant = "steering";
+  // MCTS rollout policies to compare against the same agents; the first is the main one.
+  std::vector<mcts::RolloutPolicy> rollouts = {mcts::RolloutPolicy::kRandom};
   int iterations = 200;
   int max_steps = 1000;
   int threads = 0;
