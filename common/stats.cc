@@ -89,6 +89,24 @@ PairedComparison PairedTest(std::span<const double> a, std::span<const double> b
   return out;
 }
 
+PairedComparison PairedTestAt(std::span<const double> a, std::span<const double> b, double level) {
+  RA_CHECK(level >= 0.5 && level <= 0.999);
+  if (level == 0.95) return PairedTest(a, b);
+  RA_CHECK(a.size() == b.size());
+  std::vector<double> diff(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) diff[i] = a[i] - b[i];
+  PairedComparison out;
+  out.mean_diff = Mean(diff);
+  out.ci = {out.mean_diff, out.mean_diff};
+  if (diff.size() >= 2) {
+    const double half = TUpperQuantile((1 - level) / 2, static_cast<int>(diff.size()) - 1) *
+                        SampleStdDev(diff) / std::sqrt(static_cast<double>(diff.size()));
+    out.ci = {out.mean_diff - half, out.mean_diff + half};
+  }
+  out.separated = out.ci.lo > 0 || out.ci.hi < 0;
+  return out;
+}
+
 }  // namespace ra
 
 namespace ra {

@@ -45,4 +45,9 @@ struct PairedComparison {
 // Paired t-test over shared seeds: a[i] and b[i] were measured on the same track.
 PairedComparison PairedTest(std::span<const double> a, std::span<const double> b);
 
+// The same test at another two-sided confidence `level` in [0.5, 0.999] (the CI gate's
+// stated level). At 0.95 it is exactly PairedTest; otherwise the t quantile comes from
+// TUpperQuantile (within 1e-3 of exact for df >= 10). `ci` is then at `level`.
+PairedComparison PairedTestAt(std::span<const double> a, std::span<const double> b, double level);
+
 }  // namespace ra

@@ -276,4 +276,44 @@ TEST(Cli, ExperimentWritesBothOrdersAndKendallTau) {
   std::filesystem::remove_all(dir);
 }
 
+// `gate`: exit 0 when the verdict passes, 1 when it fails, 2 for a bad spec or bad rules;
+// --junit writes the report either way.
+TEST(Cli, GateExitCodesFollowTheVerdictAndWriteJUnit) {
+  const auto dir = TempDir("gate");
+  auto write = [&dir](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  const std::string centering = write("centering.rwd", "off_track ? -10 : 1 - abs(d)\n");
+  const std::string survival = write("survival.rwd", "off_track ? 0 : 1\n");
+  const std::string tiny = " --tracks 6 --iterations 30 --depth 15 --max-steps 120";
+  const std::string report = (dir / "r.xml").string();
+
+  const Output pass = RunCli("gate " + centering + " --baseline " + survival + tiny + " --junit " + report);
+  EXPECT_EQ(pass.exit_code, 0) << pass.out;
+  EXPECT_NE(pass.out.find("verdict: PASS"), std::string::npos) << pass.out;
+  ASSERT_TRUE(std::filesystem::exists(report));
+
+  const Output fail = RunCli("gate " + survival + " --baseline " + centering + tiny + " --junit " + report + " --json");
+  EXPECT_EQ(fail.exit_code, 1) << fail.out;
+  const auto j = nlohmann::json::parse(fail.out);
+  EXPECT_EQ(j["verdict"], "fail");
+  ASSERT_EQ(j["reasons"].size(), 1u);
+  EXPECT_EQ(j["reasons"][0].get<std::string>().rfind("not_worse:", 0), 0u);
+  std::ifstream in(report);
+  const std::string xml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(xml.find("<failure type=\"not_worse\""), std::string::npos) << xml;
+
+  const std::string rules = write("rules.json", R"({"not_worse": true, "min_success_rate": 1.5})");
+  const Output bad_rules = RunCli("gate " + centering + " --baseline " + survival + tiny + " --rules " + rules, true);
+  EXPECT_EQ(bad_rules.exit_code, 2);
+  EXPECT_NE(bad_rules.out.find("rules.min_success_rate"), std::string::npos) << bad_rules.out;
+  const std::string broken = write("broken.rwd", "off_track ? -1 :\n");
+  const Output bad_spec = RunCli("gate " + broken + " --baseline " + survival + tiny, true);
+  EXPECT_EQ(bad_spec.exit_code, 2);
+  EXPECT_NE(bad_spec.out.find("broken.rwd:"), std::string::npos) << bad_spec.out;
+  EXPECT_EQ(RunCli("gate " + centering).exit_code, 2);  // --baseline is required
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace

@@ -1,0 +1,151 @@
+#include "gate/gate.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "baselines/mpc_reference.h"
+#include "reward/audit.h"
+#include "sim/audit_box.h"
+
+namespace ra::gate {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Rank-row names: roles, not spec names, so a spec gated against itself (same name)
+// still ranks as two candidates.
+constexpr const char* kCandidate = "candidate";
+constexpr const char* kBaseline = "baseline";
+
+const sim::PolicyStats* Row(const mcts::RankReport& report, const std::string& name) {
+  for (const auto& row : report.ranking) {
+    if (row.stats.name == name) return &row.stats;
+  }
+  return nullptr;
+}
+
+// A share of the work's progress: [offset, offset + scale] of the caller's bar.
+RunControl Scaled(const RunControl& control, double offset, double scale) {
+  RunControl out;
+  out.cancel = control.cancel;
+  if (control.on_progress) {
+    out.on_progress = [&control, offset, scale](double f) { control.Progress(offset + scale * f); };
+  }
+  return out;
+}
+
+// Per track, the candidate's return over the MPC reference return R* of its reward (the
+// exact program scores both; tracks without a positive R* are left out: no ratio there).
+Result<std::vector<double>> MpcFractions(const GateSide& candidate, const GateConfig& config,
+                                         const sim::PolicyStats& stats, const RunControl& control) {
+  baselines::ReferenceOptions options;
+  reward::ParamOverrides overrides;
+  for (const auto& p : candidate.reward->Params()) overrides[p.name] = p.value;
+  auto smoothed = reward::Compile(candidate.reward->Source(), overrides,
+                                  reward::CompileOptions{options.config.smooth_epsilon});
+  if (!smoothed) return std::unexpected(smoothed.error());
+  const std::vector<baselines::ReferenceCandidate> refs = {
+      {kCandidate, std::make_shared<const reward::CompiledReward>(std::move(*smoothed))}};
+  const mcts::RankConfig& rc = config.rank;
+  auto reference = baselines::SolveReference(rc.env, rc.seed0, rc.tracks, refs, options, control);
+  if (!reference) return std::unexpected(reference.error());
+  std::vector<double> out;
+  for (std::size_t i = 0; i < reference->tracks.size() && i < stats.returns.size(); ++i) {
+    const double r_star = reference->tracks[i].returns.empty() ? NAN : reference->tracks[i].returns[0];
+    if (std::isfinite(r_star) && r_star > 0) out.push_back(stats.returns[i] / r_star);
+  }
+  return out;
+}
+
+}  // namespace
+
+Result<GateConfig> GateConfigFromJson(const nlohmann::json& j) {
+  if (!j.is_object()) return FieldError("(root)", "must be an object");
+  nlohmann::json rank = nlohmann::json::object();
+  nlohmann::json rules;
+  for (const auto& [key, value] : j.items()) {
+    if (key == "tracks" || key == "mcts" || key == "env") {
+      rank[key] = value;
+    } else if (key == "rules") {
+      rules = value;
+    } else {
+      return FieldError(key, "unknown key (a gate takes tracks, mcts, env, rules)");
+    }
+  }
+  mcts::RankConfig base;
+  base.tracks = kDefaultGateTracks;
+  base.references = false;
+  auto rc = mcts::RankConfigFromJson(rank, base);
+  if (!rc) return std::unexpected(rc.error());
+  if (rc->tracks < 2) return FieldError("tracks.count", "a gate needs at least 2 tracks for its paired test");
+  auto r = RulesFromJson(rules);
+  if (!r) return std::unexpected(r.error());
+  return GateConfig{*rc, *r};
+}
+
+nlohmann::json ToJson(const GateConfig& config) {
+  const nlohmann::json rank = mcts::ToJson(config.rank);
+  return {{"tracks", rank["tracks"]}, {"mcts", rank["mcts"]}, {"env", rank["env"]}, {"rules", ToJson(config.rules)}};
+}
+
+Result<GateReport> RunGate(const GateSide& candidate, const GateSide& baseline, const GateConfig& config,
+                           const RunControl& control) {
+  if (candidate.reward == nullptr || baseline.reward == nullptr) {
+    return MakeError(ErrorKind::kInvalidArgument, "bad_candidate", "a gate needs a candidate and a baseline reward");
+  }
+  if (config.rank.tracks < 2) return FieldError("tracks.count", "a gate needs at least 2 tracks for its paired test");
+  const auto start = Clock::now();
+  mcts::RankConfig rc = config.rank;
+  rc.references = false;  // only the pair matters
+  rc.adaptive = false;    // every rule reads every seed
+  rc.adaptive_verify = false;
+  const bool mpc = config.rules.min_mpc_fraction.has_value();
+  const RunControl rank_control = Scaled(control, 0, mpc ? 0.7 : 1.0);
+  auto ranked = mcts::Rank({{kCandidate, candidate.reward}, {kBaseline, baseline.reward}}, rc, rank_control);
+  if (!ranked) return std::unexpected(ranked.error());
+  const sim::PolicyStats* cand = Row(*ranked, kCandidate);
+  const sim::PolicyStats* base = Row(*ranked, kBaseline);
+  if (cand == nullptr || base == nullptr) {
+    return MakeError(ErrorKind::kInternal, "gate_rows", "the ranking lost the candidate or the baseline");
+  }
+
+  GateReport report;
+  report.candidate = candidate.name;
+  report.baseline = baseline.name;
+  report.config = config;
+  report.config.rank = rc;
+  report.measured.candidate = *cand;
+  report.measured.baseline = *base;
+  report.measured.candidate.name = candidate.name;
+  report.measured.baseline.name = baseline.name;
+  auto audit = reward::Audit(*candidate.reward, sim::AuditBoxFor(rc.env));
+  if (!audit) return std::unexpected(audit.error());
+  for (const auto& w : audit->warnings) report.measured.candidate_warnings.push_back(w.code);
+  if (mpc) {
+    auto fractions = MpcFractions(candidate, config, *cand, Scaled(control, 0.7, 0.3));
+    if (!fractions) return std::unexpected(fractions.error());
+    report.measured.mpc_fractions = std::move(*fractions);
+    report.measured.mpc_attached = true;
+  }
+  report.verdict = Evaluate(config.rules, report.measured);
+  report.ranking = mcts::ToJson(*ranked, false);
+  report.sim_steps = ranked->sim_steps;
+  report.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  control.Progress(1.0);
+  return report;
+}
+
+nlohmann::json ToJson(const GateReport& report) {
+  nlohmann::json j = ToJson(report.verdict);
+  j["candidate"] = sim::ToJson(report.measured.candidate);
+  j["baseline"] = sim::ToJson(report.measured.baseline);
+  j["candidate"]["warnings"] = report.measured.candidate_warnings;
+  if (report.measured.mpc_attached) j["candidate"]["mpc_fractions"] = report.measured.mpc_fractions;
+  j["ranking"] = report.ranking["ranking"];
+  j["config"] = ToJson(report.config);
+  j["wall_s"] = report.wall_s;
+  j["sim_steps"] = report.sim_steps;
+  return j;
+}
+
+}  // namespace ra::gate

@@ -1,0 +1,6 @@
+file(GLOB RA_TEST_GATE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+ra_add_test(gate_test SOURCES ${RA_TEST_GATE} DEPS ra_gate)
+find_program(RA_XMLLINT xmllint)
+if(RA_XMLLINT)
+  target_compile_definitions(gate_test PRIVATE RA_XMLLINT="${RA_XMLLINT}")
+endif()

@@ -1,0 +1,79 @@
+// The gate end to end on the real ranking (tiny budgets): a centering reward against a
+// constant-survival baseline, both ways round, and a reward against itself.
+#include <gtest/gtest.h>
+
+#include "gate/gate.h"
+
+namespace ra::gate {
+namespace {
+
+// Centering pays for staying near the centerline; survival pays the same for any in-lane
+// state, so its planner wanders inside the lane.
+constexpr const char* kCentering = "off_track ? -10 : 1 - abs(d)";
+constexpr const char* kSurvival = "off_track ? 0 : 1";
+
+GateSide Side(const std::string& name, const char* source) {
+  auto r = reward::Compile(source);
+  EXPECT_TRUE(r.has_value()) << source;
+  return {name, std::make_shared<const reward::CompiledReward>(std::move(*r))};
+}
+
+GateConfig Tiny() {
+  auto c = GateConfigFromJson(nlohmann::json::parse(R"({
+    "tracks": {"seed": 0, "count": 6},
+    "mcts": {"iterations": 30, "depth": 15},
+    "env": {"max_steps": 120}})"));
+  EXPECT_TRUE(c.has_value()) << (c ? "" : c.error().message);
+  return *c;
+}
+
+TEST(Gate, CenteringAgainstSurvivalPassesAndTheReverseFailsNotWorse) {
+  const GateConfig config = Tiny();
+  auto forward = RunGate(Side("centering", kCentering), Side("survival", kSurvival), config);
+  ASSERT_TRUE(forward.has_value()) << forward.error().message;
+  EXPECT_TRUE(forward->verdict.pass) << ToJson(*forward).dump(2);
+
+  auto reverse = RunGate(Side("survival", kSurvival), Side("centering", kCentering), config);
+  ASSERT_TRUE(reverse.has_value()) << reverse.error().message;
+  EXPECT_FALSE(reverse->verdict.pass) << ToJson(*reverse).dump(2);
+  ASSERT_EQ(reverse->verdict.reasons.size(), 1u);
+  EXPECT_EQ(reverse->verdict.reasons[0].rfind("not_worse:", 0), 0u) << reverse->verdict.reasons[0];
+  EXPECT_EQ(reverse->measured.candidate.name, "survival");
+}
+
+TEST(Gate, IdenticalCandidateAndBaselinePass) {
+  auto r = RunGate(Side("same", kCentering), Side("same", kCentering), Tiny());
+  ASSERT_TRUE(r.has_value()) << r.error().message;
+  EXPECT_TRUE(r->verdict.pass);
+  EXPECT_EQ(r->measured.candidate.steps, r->measured.baseline.steps);
+  EXPECT_NE(r->verdict.rules[0].message.find("not separated"), std::string::npos) << r->verdict.rules[0].message;
+}
+
+TEST(Gate, ForbiddenAuditWarningFailsWithItsCode) {
+  GateConfig config = Tiny();
+  config.rules.forbid_warnings = std::vector<std::string>{"negative-living"};
+  auto r = RunGate(Side("negative", "off_track ? -10 : -abs(d) - 0.1"), Side("base", kCentering), config);
+  ASSERT_TRUE(r.has_value()) << r.error().message;
+  EXPECT_FALSE(r->verdict.pass);
+  bool named = false;
+  for (const auto& reason : r->verdict.reasons) named |= reason.find("[negative-living]") != std::string::npos;
+  EXPECT_TRUE(named) << ToJson(*r).dump(2);
+}
+
+TEST(Gate, ConfigIsStrictAndNeedsTwoTracks) {
+  auto bad = GateConfigFromJson(nlohmann::json::parse(R"({"adaptive": true})"));
+  ASSERT_FALSE(bad.has_value());
+  EXPECT_EQ(bad.error().field, "adaptive");
+  auto one = GateConfigFromJson(nlohmann::json::parse(R"({"tracks": {"count": 1}})"));
+  ASSERT_FALSE(one.has_value());
+  EXPECT_EQ(one.error().field, "tracks.count");
+  auto rules = GateConfigFromJson(nlohmann::json::parse(R"({"rules": {"nope": 1}})"));
+  ASSERT_FALSE(rules.has_value());
+  EXPECT_EQ(rules.error().field, "rules.nope");
+  auto def = GateConfigFromJson(nlohmann::json::object());
+  ASSERT_TRUE(def.has_value());
+  EXPECT_EQ(def->rank.tracks, kDefaultGateTracks);
+}
+
+}  // namespace
+}  // namespace ra::gate
