@@ -60,6 +60,31 @@ TEST(Gate, ForbiddenAuditWarningFailsWithItsCode) {
   EXPECT_TRUE(named) << ToJson(*r).dump(2);
 }
 
+TEST(Gate, MpcFractionRuleAttachesTheBoundAndComparesWithTheThreshold) {
+  GateConfig config = Tiny();
+  config.rank.tracks = 3;
+  config.rank.env.max_steps = 60;
+  config.rules.min_mpc_fraction = 0.05;
+  auto r = RunGate(Side("centering", kCentering), Side("survival", kSurvival), config);
+  ASSERT_TRUE(r.has_value()) << r.error().message;
+  ASSERT_TRUE(r->measured.mpc_attached);
+  ASSERT_FALSE(r->measured.mpc_fractions.empty());
+  const RuleOutcome& mpc = r->verdict.rules.back();
+  ASSERT_EQ(mpc.rule, "min_mpc_fraction");
+  ASSERT_TRUE(mpc.value.has_value() && mpc.ci.has_value());
+  EXPECT_GT(*mpc.value, 0.05);  // a centering planner collects a real share of the optimum
+  EXPECT_TRUE(mpc.passed);
+  // The same figures against a threshold above them fail, naming value and threshold.
+  Measurements m = r->measured;
+  Rules strict;
+  strict.min_mpc_fraction = std::min(1.0, *mpc.value + 0.01);
+  if (*mpc.value + 0.01 <= 1.0) {
+    const Verdict v = Evaluate(strict, m);
+    EXPECT_FALSE(v.pass);
+    EXPECT_NE(v.reasons[0].find("min_mpc_fraction"), std::string::npos);
+  }
+}
+
 TEST(Gate, ConfigIsStrictAndNeedsTwoTracks) {
   auto bad = GateConfigFromJson(nlohmann::json::parse(R"({"adaptive": true})"));
   ASSERT_FALSE(bad.has_value());
