@@ -186,7 +186,18 @@ components:
         Caps: tracks.count ≤ 1000, rewards ≤ 16, mcts.iterations ≤ 20000, mcts.depth ≤ 1000,
         env.max_steps ≤ 10000, dqn.steps ≤ 2000000, tune.budget ≤ 500, mpc tracks ≤ 100.
       properties:
-        kind: {type: string, enum: [rank, train, mpc, tune]}
+        kind: {type: string, enum: [rank, train, mpc, tune, gate]}
+        candidate:
+          description: "gate only: the changed reward, a stored reward id or an inline spec."
+          oneOf:
+            - {type: string}
+            - {$ref: '#/components/schemas/RewardInput'}
+        baseline:
+          description: "gate only: the reward it replaces (may be the same as the candidate)."
+          oneOf:
+            - {type: string}
+            - {$ref: '#/components/schemas/RewardInput'}
+        rules: {$ref: '#/components/schemas/GateRules'}
         rewards:
           type: array
           description: Stored reward ids or inline specs. rank 1..16, train 1, tune 1, mpc 0..16 (the first is the objective of mpc.objective "reward").
@@ -210,12 +221,26 @@ components:
         adaptive_verify: {type: boolean, description: "rank (with adaptive): also run the skipped episodes and report whether the fixed-N order is the same (result.adaptive.verify)."}
         references: {type: boolean, description: "rank: also run hold and pure pursuit."}
         force: {type: boolean, description: Run again even if an identical job succeeded.}
+        notify:
+          type: object
+          description: |
+            Any kind. When the job ends the server POSTs its summary (event job.finished; for
+            gate jobs also verdict and reasons) to `url`, signed `X-Rewardaudit-Signature:
+            sha256=<hex HMAC-SHA256 of the body under the server's --webhook-secret>`, retried
+            with exponential backoff on non-2xx or transport errors. Not part of the config or
+            the cache key; on a cache hit the finished job is notified at once. A host outside
+            the server's --webhook-allow list (or any host when the list is empty) is a 422
+            naming notify.url, and nothing is queued.
+          required: [url]
+          additionalProperties: false
+          properties:
+            url: {type: string, format: uri, maxLength: 2048}
     Job:
       type: object
       required: [id, kind, state, progress, eta_s, created_at, started_at, finished_at, attempts, cancel_requested, links]
       properties:
         id: {type: string}
-        kind: {type: string, enum: [rank, train, mpc, tune, test]}
+        kind: {type: string, enum: [rank, train, mpc, tune, gate, test]}
         state: {type: string, enum: [queued, running, succeeded, failed, cancelled]}
         progress: {type: number, minimum: 0, maximum: 1}
         eta_s: {type: [number, "null"], description: Estimated seconds left while running.}
@@ -225,10 +250,78 @@ components:
         attempts: {type: integer, description: Times a worker claimed it (2 after a crash and re-run).}
         cancel_requested: {type: boolean}
         config: {type: object, description: The normalised config (absent in listings).}
-        result: {type: [object, "null"], description: "rank: ranking, references, adaptive, config, wall_s, sim_steps; train: reward, training, evaluation, model; mpc: tracks; tune: best, trace, … (absent in listings)."}
+        result: {type: [object, "null"], description: "rank: ranking, references, adaptive, config, wall_s, sim_steps; train: reward, training, evaluation, model; mpc: tracks; tune: best, trace, …; gate: verdict, reasons, rules, candidate, baseline, ranking, config (absent in listings)."}
         error: {type: [object, "null"], description: "{code, message, field?} of a failed or cancelled job (absent in listings)."}
         cached: {type: boolean, description: Present and true when answered from an identical succeeded job.}
         links: {type: object}
+    GateRules:
+      type: object
+      description: |
+        gate only. Every rule is optional; absent or {} means {not_worse: {level: 0.95}}.
+        not_worse fails only when the paired test on per-seed steps (candidate − baseline)
+        separates them with the candidate below, or, where steps tie (not separated), the
+        paired test on per-seed mean |d| separates them with the candidate above.
+        Unknown rules and thresholds out of range are 422 naming `rules.<rule>`.
+      additionalProperties: false
+      properties:
+        not_worse:
+          oneOf:
+            - {type: boolean}
+            - type: object
+              additionalProperties: false
+              properties:
+                level: {type: number, minimum: 0.5, maximum: 0.999, description: "Two-sided confidence of the paired tests (default 0.95)."}
+        min_success_rate: {type: number, minimum: 0, maximum: 1}
+        max_mean_abs_d: {type: number, minimum: 0, maximum: 100, description: "Metres."}
+        min_mpc_fraction: {type: number, minimum: 0, maximum: 1, description: "Candidate return over the MPC reference return, mean over tracks; solves the MPC bound (tracks ≤ 100)."}
+        forbid_warnings:
+          type: array
+          items: {type: string, enum: [leaving-pays, negative-living, constant-in-lane, unused-param, unused-let, non-finite]}
+    GateRuleOutcome:
+      type: object
+      required: [rule, passed, figure, value, ci, ci_level, threshold, message]
+      properties:
+        rule: {type: string, enum: [not_worse, min_success_rate, max_mean_abs_d, min_mpc_fraction, forbid_warnings]}
+        passed: {type: boolean}
+        figure: {type: string, description: "What was measured, in words."}
+        value: {type: [number, "null"]}
+        ci: {type: [array, "null"], items: {type: number}, description: "[lo, hi] of the figure."}
+        ci_level: {type: [number, "null"]}
+        threshold: {type: string}
+        message: {type: string, description: "One line naming the figure, its CI and the threshold; the reason when failed."}
+    Verdict:
+      type: object
+      required: [job_id, state, verdict, links]
+      properties:
+        job_id: {type: string}
+        state: {type: string, enum: [queued, running, succeeded]}
+        verdict: {type: [string, "null"], enum: [pass, fail, null]}
+        progress: {type: number}
+        reasons: {type: array, items: {type: string}, description: "One per failed rule."}
+        rules: {type: array, items: {$ref: '#/components/schemas/GateRuleOutcome'}}
+        candidate: {type: string}
+        baseline: {type: string}
+        links: {type: object}
+    WebhookList:
+      type: object
+      required: [job_id, webhooks]
+      properties:
+        job_id: {type: string}
+        webhooks:
+          type: array
+          items:
+            type: object
+            required: [id, url, state, attempts, last_status, last_error, created_at, updated_at, delivered_at]
+            properties:
+              id: {type: string}
+              url: {type: string}
+              state: {type: string, enum: [pending, delivered, failed]}
+              attempts: {type: integer, description: POSTs made so far.}
+              last_status: {type: [integer, "null"], description: HTTP status of the last attempt (null before any answer).}
+              last_error: {type: [string, "null"], description: "Transport error of the last attempt (refused, timeout)."}
+              created_at: {type: string, format: date-time}
+              updated_at: {type: string, format: date-time}
+              delivered_at: {type: [string, "null"], format: date-time}
     JobList:
       type: object
       required: [jobs, next_page_token]
@@ -337,7 +430,7 @@ paths:
           content:
             application/json:
               schema: {$ref: '#/components/schemas/Health'}
-              example: {status: ok, version: 0.1.0, store: {backend: sqlite, schema_version: 2, ok: true}, kinds: [mpc, rank, train, tune], workers: 1, auth: false}
+              example: {status: ok, version: 0.1.0, store: {backend: sqlite, schema_version: 3, ok: true}, kinds: [gate, mpc, rank, train, tune], workers: 1, auth: false}
         '503': {$ref: '#/components/responses/Unavailable'}
   /metrics:
     get:
@@ -485,7 +578,7 @@ paths:
   /v1/jobs:
     post:
       operationId: submitJob
-      summary: Queue a rank, train, mpc or tune job.
+      summary: Queue a rank, train, mpc, tune or gate job.
       security: [{bearer: []}]
       requestBody:
         required: true
@@ -543,6 +636,53 @@ paths:
             application/json:
               schema: {$ref: '#/components/schemas/Job'}
         '400': {$ref: '#/components/responses/BadRequest'}
+        '404': {$ref: '#/components/responses/NotFound'}
+  /v1/jobs/{id}/verdict:
+    parameters:
+      - {$ref: '#/components/parameters/Id'}
+    get:
+      operationId: getVerdict
+      summary: "A gate job's verdict: 200 once it succeeded, 202 while queued or running; `?wait=SECONDS` (≤ 60) long-polls."
+      parameters:
+        - {name: wait, in: query, schema: {type: integer, minimum: 0, maximum: 60}}
+      responses:
+        '200':
+          description: The verdict, with one outcome per rule and one reason per failed rule.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Verdict'}
+              example:
+                job_id: job_53647c0b6d99e52c
+                state: succeeded
+                verdict: fail
+                reasons: ["not_worse: mean steps difference (candidate - baseline), paired over seeds -41.20 steps, 95 % CI [-60.31, -22.09]; candidate worse (interval below 0)"]
+                rules:
+                  - {rule: not_worse, passed: false, figure: "mean steps difference (candidate - baseline), paired over seeds", value: -41.2, ci: [-60.31, -22.09], ci_level: 0.95, threshold: "worse only when the 95 % paired interval is entirely on the worse side of 0", message: "not_worse: mean steps difference (candidate - baseline), paired over seeds -41.20 steps, 95 % CI [-60.31, -22.09]; candidate worse (interval below 0)"}
+                candidate: survival
+                baseline: centering
+                links: {job: /v1/jobs/job_53647c0b6d99e52c, junit: /v1/jobs/job_53647c0b6d99e52c/artifacts/junit.xml}
+        '202':
+          description: Not finished yet (no verdict).
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Verdict'}
+              example: {job_id: job_53647c0b6d99e52c, state: running, verdict: null, progress: 0.4, links: {job: /v1/jobs/job_53647c0b6d99e52c}}
+        '400': {$ref: '#/components/responses/BadRequest'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/Conflict'}
+  /v1/jobs/{id}/webhooks:
+    parameters:
+      - {$ref: '#/components/parameters/Id'}
+    get:
+      operationId: listJobWebhooks
+      summary: "The job's webhook deliveries: state, attempts and the last answer."
+      responses:
+        '200':
+          description: The deliveries, oldest first.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/WebhookList'}
+              example: {job_id: job_53647c0b6d99e52c, webhooks: [{id: whk_0c9e1d2f3a4b5c6d, url: "http://127.0.0.1:9000/hook", state: delivered, attempts: 2, last_status: 200, last_error: null, created_at: "2026-12-12T11:30:43.431Z", updated_at: "2026-12-12T11:30:45.102Z", delivered_at: "2026-12-12T11:30:45.102Z"}]}
         '404': {$ref: '#/components/responses/NotFound'}
   /v1/jobs/{id}/cancel:
     parameters:

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -31,6 +32,11 @@ struct ServeArgs {
   int http_threads = 64;
   double shutdown_grace = 5;
   std::string log_level = "info";
+  std::vector<std::string> webhook_allow;
+  std::string webhook_secret;
+  int webhook_attempts = 5;
+  double webhook_backoff = 1;
+  double webhook_timeout = 5;
 };
 
 void SetUpLogging(const std::string& level) {
@@ -65,6 +71,19 @@ int RunServe(const ServeArgs& a) {
   }
   config.max_queue = a.max_queue;
   config.shutdown_grace_s = a.shutdown_grace;
+  config.webhooks.allow = a.webhook_allow;
+  config.webhooks.secret = a.webhook_secret;
+  if (config.webhooks.secret.empty()) {
+    if (const char* env = std::getenv("RA_WEBHOOK_SECRET")) config.webhooks.secret = env;
+  }
+  // Unsigned notifications would let anyone who can reach a receiver forge verdicts.
+  if (!config.webhooks.allow.empty() && config.webhooks.secret.empty()) {
+    std::fprintf(stderr, "error: --webhook-allow needs a signing secret (--webhook-secret or env RA_WEBHOOK_SECRET)\n");
+    return kExitUsage;
+  }
+  config.webhooks.max_attempts = a.webhook_attempts;
+  config.webhooks.backoff_s = a.webhook_backoff;
+  config.webhooks.timeout_s = a.webhook_timeout;
 
   auto svc = service::Service::Create(std::move(config));
   if (!svc) {
@@ -114,6 +133,20 @@ CommandRegistrar reg("serve", [](CLI::App& app, CliContext& ctx) {
       ->capture_default_str();
   sub->add_option("--log-level", args->log_level, "trace | debug | info | warn | error | off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
+      ->capture_default_str();
+  sub->add_option("--webhook-allow", args->webhook_allow,
+                  "Host (or host:port) job webhooks may be sent to; repeat or comma-separate. Default: none (off)")
+      ->delimiter(',');
+  sub->add_option("--webhook-secret", args->webhook_secret,
+                  "HMAC-SHA256 key signing webhook bodies (default: env RA_WEBHOOK_SECRET)");
+  sub->add_option("--webhook-attempts", args->webhook_attempts, "POSTs per webhook before it is marked failed")
+      ->check(CLI::Range(1, 20))
+      ->capture_default_str();
+  sub->add_option("--webhook-backoff", args->webhook_backoff, "Seconds before the first webhook retry (doubles)")
+      ->check(CLI::Range(0.01, 600.0))
+      ->capture_default_str();
+  sub->add_option("--webhook-timeout", args->webhook_timeout, "Seconds per webhook POST (connect, read)")
+      ->check(CLI::Range(0.1, 60.0))
       ->capture_default_str();
   sub->callback([args, &ctx] { ctx.exit_code = RunServe(*args); });
 });

@@ -12,6 +12,8 @@ void RegisterSystemRoutes(Router& router, ServiceContext& ctx);    // /healthz, 
 void RegisterRewardRoutes(Router& router, ServiceContext& ctx);    // /v1/validate, /v1/rewards…
 void RegisterJobRoutes(Router& router, ServiceContext& ctx);       // /v1/jobs…
 void RegisterArtifactRoutes(Router& router, ServiceContext& ctx);  // artifacts, models
+void RegisterGateRoutes(Router& router, ServiceContext& ctx);      // /v1/jobs/{id}/verdict
+void RegisterWebhookRoutes(Router& router, ServiceContext& ctx);   // /v1/jobs/{id}/webhooks
 
 void RegisterAllRoutes(Router& router, ServiceContext& ctx);
 

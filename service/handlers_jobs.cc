@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <spdlog/spdlog.h>
 
@@ -10,6 +11,8 @@
 #include "service/handlers.h"
 #include "service/job_request.h"
 #include "service/job_view.h"
+#include "service/job_wait.h"
+#include "service/webhook_url.h"
 #include "service/request_json.h"
 #include "service/store/ids.h"
 
@@ -24,19 +27,40 @@ int RetryAfterSeconds(const ServiceContext& ctx) {
   return std::clamp(2 * ctx.config.max_queue / std::max(1, ctx.config.workers), 1, 60);
 }
 
+// A failure here leaves the job without its webhook; the job itself is queued, so the
+// submission still answers with it (the log says what was lost).
+void AddWebhook(ServiceContext& ctx, const std::string& job_id, const std::string& url) {
+  if (auto w = ctx.store.InsertWebhook(job_id, url); !w) {
+    spdlog::error("event=webhook_insert_failed job={} error=\"{}\"", job_id, w.error().message);
+  }
+  ctx.events.Notify();
+}
+
 HttpResponse SubmitJob(ServiceContext& ctx, const HttpRequest& req) {
   if (ctx.shutting_down.load()) {
     return ErrorResponse(503, "shutting_down", "the server is shutting down; retry on its successor");
   }
   auto body = ParseJsonBody(req);
   if (!body) return ErrorResponse(body.error());
+  // `notify` is about delivery, not the computation: kept out of the config (and its
+  // cache key) and checked against the allowlist before anything is queued.
+  std::optional<std::string> notify;
+  if (body->is_object() && body->contains("notify")) {
+    auto url = ReadNotify((*body)["notify"], ctx.config.webhooks.allow);
+    if (!url) return ErrorResponse(url.error());
+    notify = std::move(*url);
+    body->erase("notify");
+  }
   auto prepared = PrepareJob(*body, ctx.store, ctx.kinds, ctx.config.limits);
   if (!prepared) return ErrorResponse(prepared.error());
   if (!prepared->force) {
     auto hit = ctx.store.FindSucceeded(prepared->config.at("kind").get<std::string>(), prepared->config_hash,
                                        prepared->config_text);
     if (!hit) return ErrorResponse(hit.error());
-    if (hit->has_value()) return RawJsonResponse(200, JobJson(**hit, {.cached = true}));
+    if (hit->has_value()) {
+      if (notify) AddWebhook(ctx, (*hit)->id, *notify);  // already final: notified at once
+      return RawJsonResponse(200, JobJson(**hit, {.cached = true}));
+    }
   }
   NewJob job{NewId("job"), prepared->config.at("kind").get<std::string>(), prepared->config_text,
              prepared->config_hash, prepared->reward_ids};
@@ -46,6 +70,7 @@ HttpResponse SubmitJob(ServiceContext& ctx, const HttpRequest& req) {
     if (r.status == 429) r.SetHeader("Retry-After", std::to_string(RetryAfterSeconds(ctx)));
     return r;
   }
+  if (notify) AddWebhook(ctx, inserted->id, *notify);
   ctx.workers.Notify();
   ctx.events.Notify();
   spdlog::info("event=job_queued job={} kind={} request_id={}", inserted->id, inserted->kind, req.request_id);
@@ -85,45 +110,12 @@ HttpResponse ListJobs(ServiceContext& ctx, const HttpRequest& req) {
   return RawJsonResponse(200, std::move(out));
 }
 
-// Counts this request as a long poll while alive; refuses when too many already wait
-// (each one holds an HTTP thread), in which case the poll answers at once.
-class LongPollSlot {
- public:
-  explicit LongPollSlot(ServiceContext& ctx) : ctx_(ctx) {
-    const int limit = std::max(1, ctx.config.http.threads / 2);
-    granted_ = ctx.long_polls.fetch_add(1) < limit;
-  }
-  ~LongPollSlot() { ctx_.long_polls.fetch_sub(1); }
-  bool granted() const { return granted_; }
-
- private:
-  ServiceContext& ctx_;
-  bool granted_ = false;
-};
-
 HttpResponse GetJob(ServiceContext& ctx, const HttpRequest& req) {
-  const std::string id(req.Param("id"));
-  double wait_s = 0;
-  if (auto w = req.Query("wait"); w && !w->empty()) {
-    auto n = QueryInt(req, "wait", 0, 0, ctx.config.max_wait_s);
-    if (!n) return ErrorResponse(n.error());
-    wait_s = *n;
-  }
-  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait_s));
-  std::optional<LongPollSlot> slot;
-  if (wait_s > 0) slot.emplace(ctx);
-  for (;;) {
-    const auto seen = ctx.events.Version();  // read before the job: no lost wake-up
-    auto job = ctx.store.GetJob(id);
-    if (!job) return ErrorResponse(job.error());
-    if (IsFinal(job->state) || wait_s <= 0 || !slot->granted() || Clock::now() >= deadline ||
-        ctx.events.ShuttingDown()) {
-      HttpResponse r = RawJsonResponse(200, JobJson(*job));
-      if (slot && !slot->granted()) r.SetHeader("X-Wait-Refused", "too many long polls");
-      return r;
-    }
-    ctx.events.WaitChange(seen, deadline);
-  }
+  auto waited = WaitForJob(ctx, req, std::string(req.Param("id")));
+  if (!waited) return ErrorResponse(waited.error());
+  HttpResponse r = RawJsonResponse(200, JobJson(waited->job));
+  MarkRefused(r, *waited);
+  return r;
 }
 
 HttpResponse CancelJob(ServiceContext& ctx, const HttpRequest& req) {

@@ -45,6 +45,9 @@ class JobKind {
   // Whether `rewards` is required (true), optional (false) … and how many at most.
   virtual int MinRewards() const { return 1; }
   virtual int MaxRewards() const { return 1; }
+  // Kinds whose rewards play named roles (gate: {"candidate", "baseline"}) take one
+  // reward per role key instead of a `rewards` list; resolved into `rewards` in this order.
+  virtual std::vector<std::string> RewardRoles() const { return {}; }
   // `request` has "rewards" already resolved to [{name, source, params}] and no
   // "kind"/"force". Reads every other key strictly (unknown ⇒ error naming it), applies
   // the limits and returns the complete config with every default filled in, so that
@@ -91,7 +94,7 @@ inline nlohmann::json WithoutGenericKeys(const nlohmann::json& config) {
 }
 inline nlohmann::json WithoutRewards(const nlohmann::json& config) { return WithoutGenericKeys(config); }
 
-// rank (mcts), train (dqn), mpc and tune (baselines), each when its engine is linked.
+// rank (mcts), train (dqn), mpc and tune (baselines), gate (gate/).
 void RegisterBuiltinKinds(JobKindRegistry& registry);
 
 }  // namespace ra::service

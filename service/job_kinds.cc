@@ -7,12 +7,14 @@ void RegisterRankKind(JobKindRegistry& registry);
 void RegisterTrainKind(JobKindRegistry& registry);
 void RegisterMpcKind(JobKindRegistry& registry);
 void RegisterTuneKind(JobKindRegistry& registry);
+void RegisterGateKind(JobKindRegistry& registry);
 
 void RegisterBuiltinKinds(JobKindRegistry& registry) {
   RegisterRankKind(registry);
   RegisterTrainKind(registry);
   RegisterMpcKind(registry);
   RegisterTuneKind(registry);
+  RegisterGateKind(registry);
 }
 
 }  // namespace ra::service

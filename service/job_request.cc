@@ -1,5 +1,6 @@
 #include "service/job_request.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <set>
 
@@ -40,39 +41,62 @@ struct Resolved {
   std::vector<std::string> ids;
 };
 
+// One reward given by stored id or inline; a stored one's id is added to `ids`.
+Result<nlohmann::json> ResolveOne(const nlohmann::json& item, const std::string& field, Store& store,
+                                  std::vector<std::string>& ids) {
+  if (item.is_string()) {
+    auto rec = store.GetReward(item.get<std::string>());
+    if (!rec) {
+      if (rec.error().kind == ErrorKind::kNotFound) {
+        return FieldError(field, "no stored reward has id '" + item.get<std::string>() + "'");
+      }
+      return std::unexpected(rec.error());
+    }
+    nlohmann::json entry = {{"name", rec->name},
+                            {"source", rec->source},
+                            {"params", nlohmann::json::parse(rec->params_json, nullptr, false)}};
+    if (entry["params"].is_discarded()) entry["params"] = nlohmann::json::object();
+    ids.push_back(rec->id);
+    return entry;
+  }
+  if (item.is_object()) return InlineReward(item, field);
+  return FieldError(field, "must be a reward id (string) or an object {name, source, params?}");
+}
+
 Result<Resolved> ResolveRewards(const nlohmann::json& list, Store& store) {
   if (!list.is_array()) return FieldError("rewards", "must be an array of reward ids or {name, source} objects");
   Resolved out;
   std::set<std::string> names;
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const nlohmann::json& item = list[i];
     const std::string field = Index("rewards", i);
-    nlohmann::json entry;
-    if (item.is_string()) {
-      auto rec = store.GetReward(item.get<std::string>());
-      if (!rec) {
-        if (rec.error().kind == ErrorKind::kNotFound) {
-          return FieldError(field, "no stored reward has id '" + item.get<std::string>() + "'");
-        }
-        return std::unexpected(rec.error());
-      }
-      entry = {{"name", rec->name},
-               {"source", rec->source},
-               {"params", nlohmann::json::parse(rec->params_json, nullptr, false)}};
-      if (entry["params"].is_discarded()) entry["params"] = nlohmann::json::object();
-      out.ids.push_back(rec->id);
-    } else if (item.is_object()) {
-      auto e = InlineReward(item, field);
-      if (!e) return std::unexpected(e.error());
-      entry = std::move(*e);
-    } else {
-      return FieldError(field, "must be a reward id (string) or an object {name, source, params?}");
+    auto entry = ResolveOne(list[i], field, store, out.ids);
+    if (!entry) return std::unexpected(entry.error());
+    if (!names.insert((*entry)["name"].get<std::string>()).second) {
+      return FieldError(field + ".name", "duplicate reward name '" + (*entry)["name"].get<std::string>() + "' in this job");
     }
-    if (!names.insert(entry["name"].get<std::string>()).second) {
-      return FieldError(field + ".name", "duplicate reward name '" + entry["name"].get<std::string>() + "' in this job");
-    }
-    out.rewards.push_back(std::move(entry));
+    out.rewards.push_back(std::move(*entry));
   }
+  return out;
+}
+
+// Rewards in named roles (a gate's candidate and baseline): one key each, any may name
+// the same reward (a pair gated against itself passes).
+Result<Resolved> ResolveRoles(const nlohmann::json& body, const std::vector<std::string>& roles, Store& store) {
+  if (body.contains("rewards")) {
+    std::string keys;
+    for (const auto& r : roles) keys += (keys.empty() ? "" : " and ") + r;
+    return FieldError("rewards", "this kind takes its rewards as " + keys + ", not a rewards list");
+  }
+  Resolved out;
+  for (const std::string& role : roles) {
+    if (!body.contains(role)) return FieldError(role, "is required: a stored reward id or {name, source, params?}");
+    auto entry = ResolveOne(body[role], role, store, out.ids);
+    if (!entry) return std::unexpected(entry.error());
+    out.rewards.push_back(std::move(*entry));
+  }
+  // The same stored reward in both roles blocks its deletion once.
+  std::sort(out.ids.begin(), out.ids.end());
+  out.ids.erase(std::unique(out.ids.begin(), out.ids.end()), out.ids.end());
   return out;
 }
 
@@ -129,7 +153,7 @@ Result<PreparedJob> PrepareJob(const nlohmann::json& body, Store& store, const J
   if (!body.is_object()) return FieldError("(body)", "must be a JSON object");
   PreparedJob out;
   if (!body.contains("kind") || !body["kind"].is_string()) {
-    return FieldError("kind", "is required: one of rank, train, mpc, tune");
+    return FieldError("kind", "is required: one of rank, train, mpc, tune, gate");
   }
   const std::string kind = body["kind"].get<std::string>();
   out.kind = kinds.Find(kind);
@@ -153,6 +177,11 @@ Result<PreparedJob> PrepareJob(const nlohmann::json& body, Store& store, const J
     auto winner = WinnerOf(body["from_job"], store);
     if (!winner) return std::unexpected(winner.error());
     resolved.rewards.push_back(std::move(*winner));
+  } else if (const auto roles = out.kind->RewardRoles(); !roles.empty()) {
+    auto r = ResolveRoles(body, roles, store);
+    if (!r) return std::unexpected(r.error());
+    resolved = std::move(*r);
+    for (const auto& role : roles) request.erase(role);
   } else if (body.contains("rewards")) {
     auto r = ResolveRewards(body["rewards"], store);
     if (!r) return std::unexpected(r.error());

@@ -8,6 +8,8 @@ void RegisterAllRoutes(Router& router, ServiceContext& ctx) {
   RegisterRewardRoutes(router, ctx);
   RegisterJobRoutes(router, ctx);
   RegisterArtifactRoutes(router, ctx);
+  RegisterGateRoutes(router, ctx);
+  RegisterWebhookRoutes(router, ctx);
   RegisterUiRoutes(router, ctx);
 }
 

@@ -22,6 +22,7 @@ Result<std::unique_ptr<Service>> Service::Create(ServiceConfig config) {
   RegisterBuiltinKinds(s->kinds_);
   for (const auto& k : s->config_.extra_kinds) s->kinds_.Add(k);
   s->workers_ = std::make_unique<WorkerPool>(s->config_, *s->store_, s->kinds_, s->metrics_, s->events_);
+  s->webhooks_ = std::make_unique<WebhookDispatcher>(s->config_.webhooks, *s->store_, s->events_);
   s->context_.reset(new ServiceContext{s->config_, *s->store_, s->metrics_, s->kinds_, *s->workers_, s->events_,
                                        s->shutting_down_});
   RegisterAllRoutes(s->router_, *s->context_);
@@ -39,6 +40,7 @@ Result<int> Service::Start() {
   if (!port) return port;
   port_ = *port;
   workers_->Start();
+  webhooks_->Start();
   serve_thread_ = std::thread([this] { http_->Serve(); });
   started_ = true;
   if (!http_->WaitUntilServing(10.0)) {
@@ -57,6 +59,7 @@ void Service::Shutdown() {
   if (http_) http_->Stop();
   if (serve_thread_.joinable()) serve_thread_.join();
   if (workers_) workers_->Shutdown();
+  if (webhooks_) webhooks_->Stop();  // after the workers: jobs ending in the grace period notify
   if (started_) spdlog::info("event=stopped");
 }
 

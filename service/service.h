@@ -21,6 +21,7 @@
 #include "service/service_config.h"
 #include "service/service_context.h"
 #include "service/store/store.h"
+#include "service/webhook_dispatcher.h"
 #include "service/worker_pool.h"
 
 namespace ra::service {
@@ -52,6 +53,7 @@ class Service {
   JobEvents events_;
   std::atomic<bool> shutting_down_{false};
   std::unique_ptr<WorkerPool> workers_;
+  std::unique_ptr<WebhookDispatcher> webhooks_;
   std::unique_ptr<ServiceContext> context_;
   Router router_;
   std::unique_ptr<RequestPipeline> pipeline_;

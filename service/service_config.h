@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "service/http_server.h"
+#include "service/webhook_dispatcher.h"
 
 namespace ra::service {
 
@@ -34,6 +35,7 @@ struct ServiceConfig {
   double shutdown_grace_s = 5;             // running jobs may finish this long, then re-queue
   double progress_interval_s = 0.25;       // least time between progress writes of a job
   JobLimits limits;
+  WebhookConfig webhooks;                  // job-end notifications; off while allow is empty
   std::vector<std::shared_ptr<const JobKind>> extra_kinds;  // tests add kinds here
 };
 

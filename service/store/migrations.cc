@@ -8,7 +8,7 @@
 namespace ra::service {
 namespace {
 
-constexpr std::array<Migration, 2> kMigrations = {{
+constexpr std::array<Migration, 3> kMigrations = {{
     {1, "rewards, jobs, job_rewards, artifacts",
      R"sql(
 CREATE TABLE rewards (
@@ -66,6 +66,25 @@ CREATE TABLE meta (
   key    TEXT PRIMARY KEY,
   value  TEXT NOT NULL
 );
+)sql"},
+    {3, "webhook deliveries (outbox)",
+     R"sql(
+CREATE TABLE webhooks (
+  seq              INTEGER PRIMARY KEY,
+  id               TEXT NOT NULL UNIQUE,
+  job_id           TEXT NOT NULL REFERENCES jobs (id),
+  url              TEXT NOT NULL,
+  state            TEXT NOT NULL CHECK (state IN ('pending','delivered','failed')),
+  attempts         INTEGER NOT NULL DEFAULT 0,
+  last_status      INTEGER NOT NULL DEFAULT 0,
+  last_error       TEXT NOT NULL DEFAULT '',
+  next_attempt_ms  INTEGER NOT NULL DEFAULT 0,
+  created_at       TEXT NOT NULL,
+  updated_at       TEXT NOT NULL,
+  delivered_at     TEXT
+);
+CREATE INDEX webhooks_pending ON webhooks (state, next_attempt_ms);
+CREATE INDEX webhooks_job ON webhooks (job_id);
 )sql"},
 }};
 

@@ -97,6 +97,22 @@ struct JobOutcome {
   std::vector<ArtifactRecord> artifacts;  // ids and created_at filled by the store
 };
 
+// A webhook delivery of a job's end (docs/service.md, "Webhooks"): pending until the job
+// is final and a POST got a 2xx (delivered) or the attempts ran out (failed).
+struct WebhookRecord {
+  std::string id;                  // "whk_" + 16 hex digits
+  std::string job_id;
+  std::string url;                 // validated against the allowlist at submission
+  std::string state = "pending";   // pending | delivered | failed
+  int attempts = 0;                // POSTs made so far
+  int last_status = 0;             // HTTP status of the last attempt; 0: none or no response
+  std::string last_error;          // transport error of the last attempt (empty when it answered)
+  std::int64_t next_attempt_ms = 0;  // Unix ms before which no attempt is made
+  std::string created_at;
+  std::string updated_at;
+  std::string delivered_at;        // empty unless delivered
+};
+
 enum class CancelOutcome {
   kCancelled,  // it was queued: now cancelled
   kRequested,  // it is running: flagged; the worker stops it

@@ -11,6 +11,7 @@
 #include "service/store/ids.h"
 #include "service/store/migrations.h"
 #include "service/store/store.h"
+#include "service/store/sqlite_webhooks.h"
 #include "service/store/time_util.h"
 
 namespace ra::service {
@@ -452,6 +453,19 @@ class SqliteStore final : public Store {
     a.data = q.Blob(7);
     q.Reset();
     return a;
+  }
+
+  Result<WebhookRecord> InsertWebhook(std::string_view job_id, std::string_view url) override {
+    return sqlite::InsertWebhook(*pool_, job_id, url);
+  }
+  Result<std::vector<WebhookRecord>> DueWebhooks(std::int64_t now_ms, int limit) override {
+    return sqlite::DueWebhooks(*pool_, now_ms, limit);
+  }
+  Status RecordWebhookAttempt(const WebhookRecord& hook) override {
+    return sqlite::RecordWebhookAttempt(*pool_, hook);
+  }
+  Result<std::vector<WebhookRecord>> ListWebhooks(std::string_view job_id) override {
+    return sqlite::ListWebhooks(*pool_, job_id);
   }
 
   Result<std::string> IntegrityCheck() override {

@@ -61,6 +61,7 @@ struct TestServerOptions {
   int max_queue = 100;
   std::size_t max_body = 1 << 20;
   double grace_s = 0.2;
+  WebhookConfig webhooks{};
 };
 
 class TestServer {
@@ -79,6 +80,7 @@ class TestServer {
     c.max_queue = o.max_queue;
     c.shutdown_grace_s = o.grace_s;
     c.progress_interval_s = 0.02;
+    c.webhooks = o.webhooks;
     c.extra_kinds.push_back(std::make_shared<TestKind>());
     auto s = Service::Create(std::move(c));
     if (!s) throw std::runtime_error(s.error().message);
