@@ -100,8 +100,8 @@ components:
             code: {type: string}
             message: {type: string}
             field: {type: string, description: "Dotted path of the offending field (\"rewards[0].source\", \"mcts.iterations\")."}
-            line: {type: integer, description: DSL errors, 1-based.}
-            col: {type: integer, description: DSL errors, 1-based byte column.}
+            line: {type: integer, description: "DSL errors, 1-based."}
+            col: {type: integer, description: "DSL errors, 1-based byte column."}
             request_id: {type: string}
     Interval:
       type: array
@@ -378,6 +378,7 @@ paths:
     get:
       operationId: getDashboard
       summary: The dashboard page (HTML, CSS and JavaScript embedded in the binary).
+      security: []  # public: no token needed
       responses:
         '200':
           description: The page.
@@ -390,6 +391,7 @@ paths:
     get:
       operationId: getDashboardAsset
       summary: The dashboard's script and stylesheet.
+      security: []  # public: no token needed
       responses:
         '200':
           description: The asset.
@@ -409,6 +411,7 @@ paths:
     get:
       operationId: getJobPlot
       summary: A plot of a finished job, rendered as SVG by the server.
+      security: []  # public: no token needed
       responses:
         '200':
           description: The plot (800×500).
@@ -424,6 +427,7 @@ paths:
     get:
       operationId: health
       summary: Liveness and store health.
+      security: []  # public: no token needed
       responses:
         '200':
           description: Serving.
@@ -436,6 +440,7 @@ paths:
     get:
       operationId: metrics
       summary: Prometheus text exposition.
+      security: []  # public: no token needed
       description: |
         ra_http_requests_total{method,route,status}, ra_http_request_duration_seconds{method,route}
         (histogram), ra_jobs{kind,state}, ra_job_queue_depth, ra_jobs_running_local,
@@ -452,6 +457,7 @@ paths:
     post:
       operationId: validate
       summary: Compile and audit a spec without storing it (CI lint).
+      security: []  # public: no token needed
       requestBody:
         required: true
         content:
@@ -496,7 +502,7 @@ paths:
       summary: Validate, audit and store a spec.
       security: [{bearer: []}]
       parameters:
-        - {name: name, in: query, description: The name, when the body is text/plain., schema: {type: string}}
+        - {name: name, in: query, description: "The name, when the body is text/plain.", schema: {type: string}}
       requestBody:
         required: true
         content:
@@ -532,6 +538,7 @@ paths:
     get:
       operationId: listRewards
       summary: Stored specs, oldest first.
+      security: []  # public: no token needed
       parameters:
         - {$ref: '#/components/parameters/Limit'}
         - {$ref: '#/components/parameters/PageToken'}
@@ -549,6 +556,7 @@ paths:
     get:
       operationId: getReward
       summary: One stored spec.
+      security: []  # public: no token needed
       responses:
         '200':
           description: The spec.
@@ -608,6 +616,7 @@ paths:
     get:
       operationId: listJobs
       summary: Jobs, newest first.
+      security: []  # public: no token needed
       parameters:
         - {name: state, in: query, schema: {type: string, enum: [queued, running, succeeded, failed, cancelled]}}
         - {name: kind, in: query, schema: {type: string}}
@@ -627,6 +636,7 @@ paths:
     get:
       operationId: getJob
       summary: A job; `?wait=SECONDS` (≤ 60) long-polls until it ends or the time passes.
+      security: []  # public: no token needed
       parameters:
         - {name: wait, in: query, schema: {type: integer, minimum: 0, maximum: 60}}
       responses:
@@ -643,6 +653,7 @@ paths:
     get:
       operationId: getVerdict
       summary: "A gate job's verdict: 200 once it succeeded, 202 while queued or running; `?wait=SECONDS` (≤ 60) long-polls."
+      security: []  # public: no token needed
       parameters:
         - {name: wait, in: query, schema: {type: integer, minimum: 0, maximum: 60}}
       responses:
@@ -676,6 +687,7 @@ paths:
     get:
       operationId: listJobWebhooks
       summary: "The job's webhook deliveries: state, attempts and the last answer."
+      security: []  # public: no token needed
       responses:
         '200':
           description: The deliveries, oldest first.
@@ -706,6 +718,7 @@ paths:
     get:
       operationId: listArtifacts
       summary: "A job's artifacts: networks, trajectories (CSV/JSON), search trees, reports."
+      security: []  # public: no token needed
       responses:
         '200':
           description: The list.
@@ -721,10 +734,19 @@ paths:
     get:
       operationId: getJobArtifact
       summary: A job's artifact by file name, with its content type.
+      security: []  # public: no token needed
       responses:
         '200':
-          description: The contents.
+          description: "The contents, with the artifact's own content type: text/csv (ranking.csv, trajectories.csv, curve.csv), application/json (report.json, …), application/xml (junit.xml), application/octet-stream (model.radqn)."
           content:
+            text/csv:
+              schema: {type: string}
+            application/json:
+              schema: {}
+            application/xml:
+              schema: {type: string}
+            text/plain:
+              schema: {type: string}
             application/octet-stream:
               schema: {type: string, format: binary}
         '404': {$ref: '#/components/responses/NotFound'}
@@ -734,10 +756,19 @@ paths:
     get:
       operationId: getArtifact
       summary: An artifact's bytes with its content type.
+      security: []  # public: no token needed
       responses:
         '200':
-          description: "The contents (application/json, text/csv, application/octet-stream for networks, …)."
+          description: "The contents, with the artifact's own content type (as for /v1/jobs/{id}/artifacts/{name})."
           content:
+            text/csv:
+              schema: {type: string}
+            application/json:
+              schema: {}
+            application/xml:
+              schema: {type: string}
+            text/plain:
+              schema: {type: string}
             application/octet-stream:
               schema: {type: string, format: binary}
         '404': {$ref: '#/components/responses/NotFound'}
@@ -751,6 +782,7 @@ paths:
     post:
       operationId: act
       summary: Q-values and greedy action of a trained network for one observation.
+      security: []  # public: no token needed
       requestBody:
         required: true
         content:

@@ -8,8 +8,7 @@ bin=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-awk '/<!-- curl-session:begin -->/{on=1; next} /<!-- curl-session:end -->/{on=0} on' "$src/README.md" \
-  | awk '/^```sh$/{on=1; next} /^```$/{on=0} on' > "$work/session.sh"
+bash "$src/tests/e2e/readme_block.sh" "$src/README.md" curl-session > "$work/session.sh"
 test -s "$work/session.sh" || { echo "no curl session found in README.md"; exit 1; }
 
 # A free port: one nothing answers on.

@@ -145,12 +145,14 @@ TEST(OpenApi, RouteTableAndSpecListTheSameRoutes) {
   const auto spec = SpecRoutes();
   for (const auto& r : server) EXPECT_TRUE(spec.count(r)) << "route missing from api_spec/openapi.yaml: " << r;
   for (const auto& r : spec) EXPECT_TRUE(server.count(r)) << "spec lists a route the server lacks: " << r;
-  // Mutating routes are exactly those with the bearer requirement.
+  // Mutating routes are exactly those with the bearer requirement; every other operation
+  // says explicitly that it is public (`security: []`, Redocly's security-defined rule).
   for (const Route& r : s.service().router().routes()) {
     std::string m = r.method;
     for (auto& c : m) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     const json& op = Spec()["paths"][r.pattern][m];
-    EXPECT_EQ(op.contains("security"), r.options.mutating) << r.method << " " << r.pattern;
+    ASSERT_TRUE(op.contains("security")) << r.method << " " << r.pattern;
+    EXPECT_EQ(!op["security"].empty(), r.options.mutating) << r.method << " " << r.pattern;
   }
 }
 
