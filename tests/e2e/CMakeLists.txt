@@ -2,3 +2,8 @@
 add_test(NAME e2e_curl_session
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_curl_session.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:rewardaudit>)
 set_tests_properties(e2e_curl_session PROPERTIES TIMEOUT 900)
+
+# The README's CI recipe (curl-only gate script, CLI gate script, webhook receiver), verbatim.
+add_test(NAME e2e_ci_recipe
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_ci_recipe.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:rewardaudit>)
+set_tests_properties(e2e_ci_recipe PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
