@@ -103,6 +103,14 @@ Result<GateReport> RunGate(const GateSide& candidate, const GateSide& baseline, 
   const RunControl rank_control = Scaled(control, 0, mpc ? 0.7 : 1.0);
   auto ranked = mcts::Rank({{kCandidate, candidate.reward}, {kBaseline, baseline.reward}}, rc, rank_control);
   if (!ranked) return std::unexpected(ranked.error());
+  // A reward the planner cannot use (non-finite on some track) gives no figures to judge:
+  // an error naming the side and the track, not a verdict.
+  for (const auto& f : ranked->failed) {
+    const std::string side = f.name == kCandidate ? "candidate " + candidate.name : "baseline " + baseline.name;
+    return MakeError(ErrorKind::kInvalidArgument, "non_finite_reward",
+                     side + ": " + f.error.what + " on track seed " + std::to_string(f.track_seed) + " at step " +
+                         std::to_string(f.error.step) + "; the gate cannot judge it");
+  }
   const sim::PolicyStats* cand = Row(*ranked, kCandidate);
   const sim::PolicyStats* base = Row(*ranked, kBaseline);
   if (cand == nullptr || base == nullptr) {

@@ -85,6 +85,13 @@ TEST(Gate, MpcFractionRuleAttachesTheBoundAndComparesWithTheThreshold) {
   }
 }
 
+TEST(Gate, ANonFiniteRewardIsAnErrorNamingItsSide) {
+  auto r = RunGate(Side("blowup", "off_track ? 0 : 1 / (d - d)"), Side("base", kCentering), Tiny());
+  ASSERT_FALSE(r.has_value());
+  EXPECT_EQ(r.error().code, "non_finite_reward");
+  EXPECT_NE(r.error().message.find("candidate blowup"), std::string::npos) << r.error().message;
+}
+
 TEST(Gate, ConfigIsStrictAndNeedsTwoTracks) {
   auto bad = GateConfigFromJson(nlohmann::json::parse(R"({"adaptive": true})"));
   ASSERT_FALSE(bad.has_value());
