@@ -33,11 +33,11 @@ struct GateConfig {
 
 // The rank-config keys a gate accepts ("tracks", "mcts", "env") strictly, plus "rules":
 // {"tracks": {...}, "mcts": {...}, "env": {...}, "rules": {...}}; unknown keys are field
-// errors. `base` gives the defaults (tracks count 20 unless told otherwise).
+// errors. Defaults are the ranking's, except 20 tracks (kDefaultGateTracks).
+inline constexpr int kDefaultGateTracks = 20;  // a CI gate runs on every change
+
 Result<GateConfig> GateConfigFromJson(const nlohmann::json& j);
 nlohmann::json ToJson(const GateConfig& config);
-
-inline constexpr int kDefaultGateTracks = 20;
 
 struct GateReport {
   Verdict verdict;
