@@ -316,4 +316,20 @@ TEST(Cli, GateExitCodesFollowTheVerdictAndWriteJUnit) {
   std::filesystem::remove_all(dir);
 }
 
+// Webhooks are signed or off: an allowlist without a secret is a usage error at start.
+TEST(Cli, ServeRefusesAWebhookAllowlistWithoutASecret) {
+  const auto dir = TempDir("serve_webhook");
+  const std::string cmd = "env -u RA_WEBHOOK_SECRET " + std::string(RA_CLI) + " serve --port 0 --db " +
+                          (dir / "s.db").string() + " --webhook-allow 127.0.0.1 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string out;
+  std::array<char, 512> buf{};
+  while (fgets(buf.data(), static_cast<int>(buf.size()), pipe) != nullptr) out += buf.data();
+  const int status = pclose(pipe);
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << out;
+  EXPECT_NE(out.find("--webhook-secret"), std::string::npos) << out;
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
