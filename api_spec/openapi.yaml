@@ -280,6 +280,13 @@ components:
         kinds: {type: array, items: {type: string}}
         workers: {type: integer}
         auth: {type: boolean}
+    Limits:
+      type: object
+      required: [jobs, http, queue]
+      properties:
+        jobs: {type: object, additionalProperties: {type: number}}
+        http: {type: object, additionalProperties: {type: number}}
+        queue: {type: object, additionalProperties: {type: number}}
 paths:
   /:
     get:
@@ -339,6 +346,22 @@ paths:
               schema: {$ref: '#/components/schemas/Health'}
               example: {status: ok, version: 0.1.0, store: {backend: sqlite, schema_version: 2, ok: true}, kinds: [mpc, rank, train, tune], workers: 1, auth: false}
         '503': {$ref: '#/components/responses/Unavailable'}
+  /v1/limits:
+    get:
+      operationId: limits
+      summary: The caps a request is checked against (per field, estimated totals, HTTP bounds).
+      description: |
+        jobs - per-field caps and the totals estimated from a job's whole config at submission
+        (simulator steps, DQN multiply-adds, track samples, replay bytes; 422 over_limit naming
+        the field beyond them); http - body, head and header bounds, timeouts and JSON depth;
+        queue - queued jobs before 429 and the longest ?wait=.
+      responses:
+        '200':
+          description: The caps.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Limits'}
+              example: {jobs: {tracks_count: 1000, rewards_per_job: 16, mcts_iterations: 20000, mcts_depth: 1000, env_max_steps: 10000, dqn_steps: 2000000, tune_budget: 500, sim_steps_per_job: 5.0e10, train_work_per_job: 2.0e12, track_points: 4000000, replay_bytes: 1073741824}, http: {max_body_bytes: 1048576, max_head_bytes: 16384, max_headers: 100, head_timeout_s: 5, body_timeout_s: 30, max_json_depth: 64}, queue: {max_queued: 100, max_wait_s: 60}}
   /metrics:
     get:
       operationId: metrics

@@ -31,6 +31,9 @@ struct ServeArgs {
   int http_threads = 64;
   double shutdown_grace = 5;
   std::string log_level = "info";
+  double max_sim_steps = service::JobLimits{}.max_sim_steps;
+  double max_train_work = service::JobLimits{}.max_train_work;
+  std::int64_t max_track_points = service::JobLimits{}.max_track_points;
 };
 
 void SetUpLogging(const std::string& level) {
@@ -65,6 +68,9 @@ int RunServe(const ServeArgs& a) {
   }
   config.max_queue = a.max_queue;
   config.shutdown_grace_s = a.shutdown_grace;
+  config.limits.max_sim_steps = a.max_sim_steps;
+  config.limits.max_train_work = a.max_train_work;
+  config.limits.max_track_points = a.max_track_points;
 
   auto svc = service::Service::Create(std::move(config));
   if (!svc) {
@@ -111,6 +117,15 @@ CommandRegistrar reg("serve", [](CLI::App& app, CliContext& ctx) {
       ->capture_default_str();
   sub->add_option("--shutdown-grace", args->shutdown_grace, "Seconds running jobs may finish at shutdown")
       ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
+  sub->add_option("--max-sim-steps", args->max_sim_steps, "Estimated simulator steps a rank or tune job may take")
+      ->check(CLI::Range(1e3, 1e15))
+      ->capture_default_str();
+  sub->add_option("--max-train-work", args->max_train_work, "Estimated multiply-adds a train job may take")
+      ->check(CLI::Range(1e6, 1e17))
+      ->capture_default_str();
+  sub->add_option("--max-track-points", args->max_track_points, "Centerline samples a track may have")
+      ->check(CLI::Range(std::int64_t{1000}, std::int64_t{100000000}))
       ->capture_default_str();
   sub->add_option("--log-level", args->log_level, "trace | debug | info | warn | error | off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))

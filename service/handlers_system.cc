@@ -1,6 +1,7 @@
 // GET /healthz and GET /metrics.
 #include "service/api_error.h"
 #include "service/handlers.h"
+#include "service/work_caps.h"
 
 namespace ra::service {
 
@@ -16,6 +17,21 @@ void RegisterSystemRoutes(Router& router, ServiceContext& ctx) {
         {"workers", ctx.config.workers},
         {"auth", !ctx.config.token.empty()}};
     return JsonResponse(ping && !ctx.shutting_down.load() ? 200 : 503, body);
+  });
+
+  // What a request may ask for: the per-field caps, the estimated-work totals and the
+  // HTTP bounds, so a client can size its jobs before submitting them.
+  router.Add("GET", "/v1/limits", [&ctx](const HttpRequest&) {
+    const auto& c = ctx.config;
+    nlohmann::json jobs = LimitsJson(c.limits);
+    nlohmann::json http = {{"max_body_bytes", c.http.max_body_bytes},
+                           {"max_head_bytes", c.http.max_head_bytes},
+                           {"max_headers", c.http.max_headers},
+                           {"head_timeout_s", c.http.head_timeout_s},
+                           {"body_timeout_s", c.http.body_timeout_s},
+                           {"max_json_depth", 64}};
+    nlohmann::json queue = {{"max_queued", c.max_queue}, {"max_wait_s", c.max_wait_s}};
+    return JsonResponse(200, {{"jobs", jobs}, {"http", http}, {"queue", queue}});
   });
 
   router.Add("GET", "/metrics", [&ctx](const HttpRequest&) {

@@ -20,7 +20,9 @@ struct HttpRequest {
   std::string remote_addr;
   std::string request_id;   // assigned by the pipeline (or taken from X-Request-Id)
   std::map<std::string, std::string, std::less<>> path_params;  // filled by the router
-  int adapter_status = 0;   // set when the HTTP layer refused the request (413, 400)
+  int adapter_status = 0;   // set when the HTTP layer refused the request (413, 400, 431 …)
+  std::string adapter_code;     // the edge's error code for it, when it gave one
+  std::string adapter_message;  // the edge's explanation, when it gave one
 
   std::optional<std::string_view> Query(std::string_view key) const;
   std::optional<std::string_view> Header(std::string_view lower_name) const;

@@ -1,7 +1,9 @@
 // The HTTP adapter: cpp-httplib behind our HttpRequest/HttpResponse. Every request goes
-// to one handler (the request pipeline); requests httplib refuses before routing (body
-// over the limit ⇒ 413, malformed ⇒ 400) reach the same handler with adapter_status set,
-// so they are logged, counted and answered with the usual JSON error body.
+// to one handler (the request pipeline); requests refused before routing (by our edge,
+// http_edge.h: head too large, too slow, body over the limit; or by httplib: malformed)
+// reach the same handler with adapter_status set, so they are logged, counted and
+// answered with the usual JSON error body. httplib parses and routes; our edge owns the
+// sockets (accepted connections go to it, not to httplib's per-connection threads).
 #pragma once
 
 #include <cstddef>
@@ -18,11 +20,15 @@ struct HttpServerOptions {
   std::string host = "127.0.0.1";        // bind address; loopback unless told otherwise
   int port = 8080;                       // 0 = pick a free port
   std::size_t max_body_bytes = 1 << 20;  // larger bodies get 413
-  int threads = 64;                      // connection threads (keep-alive holds one each)
+  int threads = 64;                      // request threads (a long poll holds one; idle connections none)
   int keep_alive_max_requests = 100000;  // requests per keep-alive connection
   int keep_alive_timeout_s = 5;          // idle keep-alive connection lifetime, s
   int read_timeout_s = 10;               // per read on a connection, s
   int write_timeout_s = 10;              // per write, s
+  double head_timeout_s = 5;             // a request head must arrive within this, s (408)
+  double body_timeout_s = 30;            // a body must arrive within this after its head, s
+  std::size_t max_head_bytes = 16 * 1024;  // request line + headers (431 beyond)
+  std::size_t max_headers = 100;         // header fields (431 beyond)
 };
 
 using HttpHandler = std::function<HttpResponse(HttpRequest&)>;

@@ -1,5 +1,7 @@
 #include "service/model_cache.h"
 
+#include <cmath>
+
 #include <vector>
 
 #include "dqn/checkpoint.h"
@@ -61,9 +63,16 @@ Result<nlohmann::json> ModelCache::Act(std::string_view id, const nlohmann::json
   }
   if (!body.contains("obs") || !body["obs"].is_array()) return FieldError("obs", "is required: an array of the model's 10 (or 11) input numbers");
   std::vector<double> obs;
-  for (const auto& v : body["obs"]) {
-    if (!v.is_number()) return FieldError("obs", "must contain only numbers");
-    obs.push_back(v.get<double>());
+  // Observations are angles (rad) and offsets (m): |x| ≤ 1e6 is far beyond any state,
+  // and keeps the network's float arithmetic finite (1e308 answered q: [null, null, null]).
+  constexpr double kMaxInput = 1e6;
+  for (std::size_t i = 0; i < body["obs"].size(); ++i) {
+    const auto& v = body["obs"][i];
+    const std::string field = "obs[" + std::to_string(i) + "]";
+    if (!v.is_number()) return FieldError(field, "must be a number");
+    const double x = v.get<double>();
+    if (!(std::abs(x) <= kMaxInput)) return FieldError(field, "must be a finite number with |x| <= 1e6");
+    obs.push_back(x);
   }
   auto entry = Load(id);
   if (!entry) return std::unexpected(entry.error());
@@ -72,6 +81,9 @@ Result<nlohmann::json> ModelCache::Act(std::string_view id, const nlohmann::json
     Error e = act.error();
     e.field = "obs";
     return std::unexpected(std::move(e));
+  }
+  for (double q : act->q) {
+    if (!std::isfinite(q)) return FieldError("obs", "the network's Q-values are not finite for this input");
   }
   nlohmann::json out = dqn::ToJson(*act);
   out["model_id"] = (*entry)->artifact_id;

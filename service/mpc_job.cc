@@ -9,6 +9,7 @@
 #include "common/json_reader.h"
 #include "service/api_error.h"
 #include "service/job_kind.h"
+#include "service/work_caps.h"
 #include "service/reward_check.h"
 #include "sim/track.h"
 
@@ -67,6 +68,7 @@ class MpcKind final : public JobKind {
       return FieldError("rewards", "mpc.objective \"reward\" needs a reward to maximise (the first of rewards)");
     }
     if (auto s = CapAt(c->env.max_steps, limits.max_episode_steps, "env.max_steps"); !s) return std::unexpected(s.error());
+    if (auto s = CheckEnvSense(c->env, "env", limits); !s) return std::unexpected(s.error());
     return nlohmann::json{{"env", sim::ToJson(c->env)},
                           {"mpc", baselines::ToJson(c->mpc)},
                           {"tracks", {{"seed", c->seed0}, {"count", c->tracks}}}};

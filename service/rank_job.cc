@@ -10,7 +10,9 @@
 #include "mcts/mcts_policy.h"
 #include "mcts/rank.h"
 #include "service/api_error.h"
+#include "service/csv_cell.h"
 #include "service/job_kind.h"
+#include "service/work_caps.h"
 #include "service/reward_check.h"
 #include "sim/episode.h"
 
@@ -23,7 +25,7 @@ std::string RankingCsv(const mcts::RankReport& report) {
       "mean_return,episodes,sim_steps,separated_from_next\n";
   for (const auto& row : report.ranking) {
     const auto& s = row.stats;
-    out += fmt::format("{},\"{}\",{},{},{},{},{},{},{},{},{},{},{}\n", row.rank, s.name, s.mean_steps,
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{}\n", row.rank, CsvCell(s.name), s.mean_steps,
                        s.ci95.lo, s.ci95.hi, s.median_steps, s.success_rate, s.mean_abs_d,
                        s.mean_abs_psi, s.mean_return, s.episodes, s.sim_steps,
                        row.separated_from_next ? "true" : "false");
@@ -55,6 +57,8 @@ class RankKind final : public JobKind {
     if (auto s = CapAt(config->env.max_steps, limits.max_episode_steps, "env.max_steps"); !s) {
       return std::unexpected(s.error());
     }
+    const int candidates = static_cast<int>(request.at("rewards").size());
+    if (auto s = CheckRankWork(*config, candidates, limits); !s) return std::unexpected(s.error());
     return mcts::ToJson(*config);
   }
 
@@ -97,7 +101,7 @@ class RankKind final : public JobKind {
       out.sim_steps += r.steps_taken + policy.planning_steps();
       nlohmann::json xs = nlohmann::json::array(), ys = nlohmann::json::array();
       for (const auto& row : r.trace) {
-        csv += fmt::format("\"{}\",{},{},{},{},{},{},{},{},{}\n", cand.name, row.t, row.x, row.y, row.s,
+        csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", CsvCell(cand.name), row.t, row.x, row.y, row.s,
                            row.d, row.psi, row.delta, row.action, row.reward);
         xs.push_back(row.x);
         ys.push_back(row.y);

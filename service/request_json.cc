@@ -3,18 +3,20 @@
 #include <charconv>
 #include <cstdio>
 
+#include "service/json_guard.h"
+
 namespace ra::service {
 
 Result<nlohmann::json> ParseJsonBody(const HttpRequest& request) {
   if (request.body.empty()) {
     return MakeError(ErrorKind::kParse, "invalid_json", "the request body is empty; expected a JSON object");
   }
-  try {
-    return nlohmann::json::parse(request.body);
-  } catch (const nlohmann::json::parse_error& e) {
-    return MakeError(ErrorKind::kParse, "invalid_json",
-                     "the body is not valid JSON (at byte " + std::to_string(e.byte) + ")");
+  if (auto guard = GuardJson(request.body); !guard) return std::unexpected(guard.error());
+  auto value = nlohmann::json::parse(request.body, nullptr, false);
+  if (value.is_discarded()) {
+    return MakeError(ErrorKind::kParse, "invalid_json", "the body is not valid JSON");
   }
+  return value;
 }
 
 Result<int> QueryInt(const HttpRequest& request, std::string_view key, int fallback, int lo, int hi) {

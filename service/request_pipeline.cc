@@ -8,6 +8,7 @@
 
 #include "service/api_error.h"
 #include "service/auth.h"
+#include "service/log_escape.h"
 
 namespace ra::service {
 namespace {
@@ -29,11 +30,29 @@ void AddRequestId(HttpResponse& r, const std::string& id) {
   }
 }
 
+// curl -d sends application/x-www-form-urlencoded; a JSON text sent that way is read as
+// JSON, anything else form-encoded gets 415 saying what to send instead.
+std::optional<HttpResponse> CheckBodyType(HttpRequest& req) {
+  const auto type = req.Header("content-type");
+  if (!type || req.body.empty() || !type->starts_with("application/x-www-form-urlencoded")) return std::nullopt;
+  std::size_t i = req.body.find_first_not_of(" \t\r\n");
+  if (i != std::string::npos && (req.body[i] == '{' || req.body[i] == '[')) {
+    for (auto& [name, value] : req.headers) {
+      if (name == "content-type") value = "application/json";
+    }
+    return std::nullopt;
+  }
+  return ErrorResponse(415, "unsupported_media_type",
+                       "form-encoded bodies are not accepted: send JSON with 'Content-Type: application/json' "
+                       "(curl --json '{...}'), or a reward spec as 'Content-Type: text/plain'");
+}
+
 }  // namespace
 
 RequestPipeline::RequestPipeline(const Router& router, Metrics& metrics, std::string token,
-                                 std::size_t max_body_bytes)
-    : router_(router), metrics_(metrics), token_(std::move(token)), max_body_bytes_(max_body_bytes) {
+                                 std::size_t max_body_bytes, OriginPolicy origin)
+    : router_(router), metrics_(metrics), token_(std::move(token)), max_body_bytes_(max_body_bytes),
+      origin_(std::move(origin)) {
   for (const Route& r : router_.routes()) slots_.push_back(metrics_.AddRoute(r.method, r.pattern));
   std::random_device rd;
   id_prefix_ = fmt::format("{:08x}", rd());
@@ -44,6 +63,9 @@ std::string RequestPipeline::NextRequestId() {
 }
 
 HttpResponse RequestPipeline::Dispatch(HttpRequest& req, const Route*& route) {
+  if (req.adapter_status != 0 && !req.adapter_code.empty()) {
+    return ErrorResponse(req.adapter_status, req.adapter_code, req.adapter_message);
+  }
   if (req.adapter_status == 413) {
     return ErrorResponse(413, "payload_too_large",
                          fmt::format("the request body is over this server's limit of {} bytes", max_body_bytes_));
@@ -62,6 +84,10 @@ HttpResponse RequestPipeline::Dispatch(HttpRequest& req, const Route*& route) {
     return r;
   }
   route = m.route;
+  if (auto refused = CheckBodyType(req)) return std::move(*refused);
+  if (m.route->options.mutating && token_.empty()) {
+    if (auto refused = origin_.Check(req)) return std::move(*refused);
+  }
   if (m.route->options.mutating && !token_.empty()) {
     const auto auth = req.Header("authorization");
     if (!auth || !BearerMatches(*auth, token_)) {
@@ -87,7 +113,7 @@ HttpResponse RequestPipeline::Handle(HttpRequest& req) {
   const auto level = r.status >= 500 ? spdlog::level::warn : spdlog::level::info;
   if (spdlog::should_log(level)) {
     spdlog::log(level, "event=request request_id={} method={} path=\"{}\" route=\"{}\" status={} latency_ms={:.3f} bytes={}",
-                req.request_id, req.method, req.path,
+                req.request_id, LogEscape(req.method), LogEscape(req.path),
                 route ? std::string_view(route->pattern) : std::string_view("unmatched"),
                 r.status, seconds * 1e3, r.body.size());
   }

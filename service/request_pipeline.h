@@ -1,7 +1,8 @@
 // What every request goes through, in order: a request id (X-Request-Id, echoed back),
-// refusals from the HTTP layer (413, 400) as JSON errors, routing (404 / 405 with
-// Allow), the bearer token on mutating routes (401), the handler, then one structured
-// log line and the metrics (count by status, latency histogram by route).
+// refusals from the HTTP layer (413, 400, 431 …) as JSON errors, routing (404 / 405 with
+// Allow), form-encoded bodies (read as JSON when they are JSON, else 415), on mutating
+// routes the bearer token (401) or, without a token, the Origin/Host check (403), the
+// handler, then one structured log line (values escaped) and the metrics.
 #pragma once
 
 #include <atomic>
@@ -10,13 +11,15 @@
 
 #include "service/http_message.h"
 #include "service/metrics.h"
+#include "service/origin_policy.h"
 #include "service/router.h"
 
 namespace ra::service {
 
 class RequestPipeline {
  public:
-  RequestPipeline(const Router& router, Metrics& metrics, std::string token, std::size_t max_body_bytes);
+  RequestPipeline(const Router& router, Metrics& metrics, std::string token, std::size_t max_body_bytes,
+                  OriginPolicy origin);
 
   HttpResponse Handle(HttpRequest& request);
 
@@ -28,6 +31,7 @@ class RequestPipeline {
   Metrics& metrics_;
   std::string token_;
   std::size_t max_body_bytes_;
+  OriginPolicy origin_;  // without a token: mutating routes only from our own origin and host
   std::vector<int> slots_;  // metrics slot per route index
   std::string id_prefix_;
   std::atomic<std::uint64_t> counter_{0};

@@ -1,6 +1,8 @@
 #include "service/server_lock.h"
 
 #include <fcntl.h>
+#include <limits.h>
+#include <stdlib.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -8,39 +10,60 @@
 #include <cstring>
 
 namespace ra::service {
+namespace {
+
+// The holder's pid, read from its note; "unknown" when there is none (another link name).
+std::string HolderPid(const std::string& note_path) {
+  const int fd = ::open(note_path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) return "unknown";
+  char pid[32] = {};
+  const ssize_t n = ::pread(fd, pid, sizeof pid - 1, 0);
+  ::close(fd);
+  std::string holder = n > 0 ? std::string(pid, static_cast<std::size_t>(n)) : "unknown";
+  while (!holder.empty() && (holder.back() == '\n' || holder.back() == '\0')) holder.pop_back();
+  return holder.empty() ? "unknown" : holder;
+}
+
+}  // namespace
 
 Result<std::unique_ptr<ServerLock>> ServerLock::Acquire(const std::string& db_path) {
-  if (db_path.empty() || db_path == ":memory:") return std::unique_ptr<ServerLock>(new ServerLock("", -1));
-  const std::string path = db_path + ".lock";
-  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (db_path.empty() || db_path == ":memory:") return std::unique_ptr<ServerLock>(new ServerLock("", -1, -1));
+  // The lock is taken on the store file itself, so it is keyed on the file's identity
+  // (its inode): a symlink or hard link to the same store finds it held. flock locks are
+  // independent of the POSIX locks SQLite takes on the same file, and this descriptor
+  // stays open until after the store is closed (closing it cannot drop SQLite's locks).
+  const int fd = ::open(db_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) {
     return MakeError(ErrorKind::kUnavailable, "store_lock_failed",
-                     "cannot open the store lock " + path + ": " + std::strerror(errno));
+                     "cannot open the store " + db_path + ": " + std::strerror(errno));
   }
+  char real[PATH_MAX];
+  const std::string note = (::realpath(db_path.c_str(), real) ? std::string(real) : db_path) + ".lock";
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
     const int err = errno;
-    char pid[32] = {};
-    const ssize_t n = ::pread(fd, pid, sizeof pid - 1, 0);
     ::close(fd);
     if (err == EWOULDBLOCK) {
-      std::string holder = n > 0 ? std::string(pid, static_cast<std::size_t>(n)) : "unknown";
-      while (!holder.empty() && (holder.back() == '\n' || holder.back() == '\0')) holder.pop_back();
       return MakeError(ErrorKind::kUnavailable, "store_locked",
-                       "another rewardaudit server (pid " + holder + ") is using the store " + db_path +
+                       "another rewardaudit server (pid " + HolderPid(note) + ") is using the store " + db_path +
                            "; stop it or pass a different --db");
     }
     return MakeError(ErrorKind::kUnavailable, "store_lock_failed",
-                     "cannot lock " + path + ": " + std::strerror(err));
+                     "cannot lock " + db_path + ": " + std::strerror(err));
   }
-  // The holder's pid, for the message a second server prints; best effort.
-  const std::string me = std::to_string(::getpid()) + "\n";
-  if (::ftruncate(fd, 0) == 0) {
-    [[maybe_unused]] const ssize_t w = ::pwrite(fd, me.data(), me.size(), 0);
+  // The holder's pid, for the message a second server prints; best effort. O_NOFOLLOW:
+  // a symlink planted at the note's name must not make us truncate another file.
+  const int note_fd = ::open(note.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (note_fd >= 0) {
+    const std::string me = std::to_string(::getpid()) + "\n";
+    if (::ftruncate(note_fd, 0) == 0) {
+      [[maybe_unused]] const ssize_t w = ::pwrite(note_fd, me.data(), me.size(), 0);
+    }
   }
-  return std::unique_ptr<ServerLock>(new ServerLock(path, fd));
+  return std::unique_ptr<ServerLock>(new ServerLock(note, fd, note_fd));
 }
 
 ServerLock::~ServerLock() {
+  if (note_fd_ >= 0) ::close(note_fd_);
   if (fd_ >= 0) ::close(fd_);  // closing the descriptor releases the flock
 }
 

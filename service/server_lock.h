@@ -1,7 +1,9 @@
 // One server per store file. Start-up re-queues every job the store says is running
 // (service.cc), which is right only if no other live process is running them; so a server
-// holds an exclusive advisory lock on "<db>.lock" for its lifetime. The kernel drops the
-// lock when the process dies, kill -9 included, so a crash never leaves a stale lock.
+// holds an exclusive flock on the store file itself (keyed on its inode: another path, a
+// symlink or a hard link to the same file finds it held) for its lifetime, and notes its
+// pid in "<realpath>.lock" (never following a symlink there). The kernel drops the lock
+// when the process dies, kill -9 included, so a crash never leaves a stale lock.
 #pragma once
 
 #include <memory>
@@ -23,9 +25,10 @@ class ServerLock {
   const std::string& path() const { return path_; }
 
  private:
-  ServerLock(std::string path, int fd) : path_(std::move(path)), fd_(fd) {}
-  std::string path_;
-  int fd_ = -1;
+  ServerLock(std::string path, int fd, int note_fd) : path_(std::move(path)), fd_(fd), note_fd_(note_fd) {}
+  std::string path_;   // the pid note
+  int fd_ = -1;        // the store file, flock'ed
+  int note_fd_ = -1;
 };
 
 }  // namespace ra::service

@@ -7,6 +7,12 @@
 namespace ra::service {
 
 Result<std::unique_ptr<Service>> Service::Create(ServiceConfig config) {
+  if (config.token.empty() && !IsLoopbackHost(config.http.host)) {
+    return MakeError(ErrorKind::kInvalidArgument, "token_required",
+                     "refusing to listen on " + config.http.host +
+                         " without a token: anyone who can reach it could submit and cancel jobs; "
+                         "pass --token (or env RA_TOKEN), or bind 127.0.0.1");
+  }
   std::unique_ptr<Service> s(new Service(std::move(config)));
   auto lock = ServerLock::Acquire(s->config_.db_path);
   if (!lock) return std::unexpected(lock.error());
@@ -26,7 +32,8 @@ Result<std::unique_ptr<Service>> Service::Create(ServiceConfig config) {
                                        s->shutting_down_});
   RegisterAllRoutes(s->router_, *s->context_);
   s->pipeline_ = std::make_unique<RequestPipeline>(s->router_, s->metrics_, s->config_.token,
-                                                   s->config_.http.max_body_bytes);
+                                                   s->config_.http.max_body_bytes,
+                                                   OriginPolicy(s->config_.http.host, s->bound_port_));
   RequestPipeline* pipeline = s->pipeline_.get();
   s->http_ = std::make_unique<HttpServer>(s->config_.http, [pipeline](HttpRequest& r) { return pipeline->Handle(r); });
   return s;
@@ -38,6 +45,7 @@ Result<int> Service::Start() {
   auto port = http_->Bind();
   if (!port) return port;
   port_ = *port;
+  bound_port_->store(port_);
   workers_->Start();
   serve_thread_ = std::thread([this] { http_->Serve(); });
   started_ = true;

@@ -58,6 +58,7 @@ class Service {
   std::unique_ptr<HttpServer> http_;
   std::thread serve_thread_;
   int port_ = 0;
+  std::shared_ptr<std::atomic<int>> bound_port_ = std::make_shared<std::atomic<int>>(0);  // for the Host check
   bool started_ = false;
   bool stopped_ = false;
 };

@@ -19,6 +19,11 @@ struct JobLimits {
   int max_episode_steps = 10000;          // env.max_steps
   std::int64_t max_train_steps = 2000000; // dqn training steps
   int max_tune_evaluations = 500;         // tune evaluations
+  // Totals estimated from the whole config (work_caps.h):
+  double max_sim_steps = 5e10;            // simulator steps of a rank or tune job (≈ 1.5 h on 2 cores)
+  double max_train_work = 2e12;           // multiply-adds of a train job (≈ 30× the default run)
+  std::int64_t max_track_points = 4000000;   // centerline samples per track (32 B each)
+  std::int64_t max_replay_bytes = 1ll << 30; // DQN replay buffer
 };
 
 class JobKind;

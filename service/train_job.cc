@@ -16,6 +16,7 @@
 #include "dqn/trainer.h"
 #include "service/api_error.h"
 #include "service/job_kind.h"
+#include "service/work_caps.h"
 #include "service/reward_check.h"
 #include "service/store/ids.h"
 
@@ -81,6 +82,8 @@ class TrainKind final : public JobKind {
     if (auto s = CapAt(c->dqn.env.max_steps, limits.max_episode_steps, "dqn.env.max_steps"); !s) {
       return std::unexpected(s.error());
     }
+    if (auto s = CheckEnvSense(c->env, "env", limits); !s) return std::unexpected(s.error());
+    if (auto s = CheckDqnWork(c->dqn, c->tracks, c->env.max_steps, limits); !s) return std::unexpected(s.error());
     return ToJson(*c);
   }
 

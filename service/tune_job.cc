@@ -10,6 +10,7 @@
 #include "common/json_reader.h"
 #include "service/api_error.h"
 #include "service/job_kind.h"
+#include "service/work_caps.h"
 
 namespace ra::service {
 namespace {
@@ -51,6 +52,7 @@ class TuneKind final : public JobKind {
     if (auto s = CapAt(c->rank.env.max_steps, limits.max_episode_steps, "env.max_steps"); !s) {
       return std::unexpected(s.error());
     }
+    if (auto s = CheckRankWork(c->rank, 1, limits, c->budget, "tune.budget"); !s) return std::unexpected(s.error());
     nlohmann::json out = mcts::ToJson(c->rank);
     out["tune"] = {{"budget", c->budget}, {"algorithm", std::string(solvers::BoxAlgorithmName(c->algorithm))}};
     return out;

@@ -197,6 +197,7 @@ TEST(OpenApi, ServerResponsesSatisfyTheSpec) {
   httplib::Headers auth = {{"Authorization", "Bearer t0k"}};
   const std::string kJson = "application/json";
   Conforms(c.Get("/healthz"), "get", "/healthz");
+  Conforms(c.Get("/v1/limits"), "get", "/v1/limits");
   Conforms(c.Post("/v1/validate", R"({"source":"off_track ? -1 : 1"})", kJson), "post", "/v1/validate");
   Conforms(c.Post("/v1/validate", R"({"source":"1 +"})", kJson), "post", "/v1/validate");
   Conforms(c.Post("/v1/validate", R"({"source":"1","x":2})", kJson), "post", "/v1/validate");

@@ -1,0 +1,46 @@
+// Work caps at submission (issue 12). Single fields have caps (JobLimits), but their
+// product is what a job costs: 16 rewards × 1000 tracks × 20 000 iterations passes every
+// single cap and would run for years. Each kind estimates its total work from its config
+// — simulator steps, DQN arithmetic, memory for tracks and replay — and refuses it with
+// 422 "over_limit" naming the fields and the cap (a server flag). Environment configs are
+// also checked for physical sense before anything is allocated from them: a
+// `sample_spacing` of 1e-9 m asks the track generator for 10^10 points.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "common/error.h"
+#include "service/service_config.h"
+#include "sim/env_config.h"
+
+namespace ra::mcts {
+struct RankConfig;
+}
+namespace ra::dqn {
+struct DqnConfig;
+}
+
+namespace ra::service {
+
+// Physical ranges and the track's memory; `prefix` names the config ("env", "dqn.env").
+Status CheckEnvSense(const sim::EnvConfig& env, const std::string& prefix, const JobLimits& limits);
+
+// Centerline samples one track of `env` holds (what Track::Generate reserves).
+double TrackPoints(const sim::EnvConfig& env);
+
+// Simulator steps of ranking `candidates` rewards (plus the references) under `rank`.
+double RankSimSteps(const mcts::RankConfig& rank, int candidates);
+Status CheckRankWork(const mcts::RankConfig& rank, int candidates, const JobLimits& limits,
+                     double repeats = 1, const std::string& repeats_field = "");
+
+// Multiply-adds of training and evaluating the network, and the replay buffer's bytes.
+double DqnWork(const dqn::DqnConfig& dqn, int eval_tracks, int eval_max_steps);
+Status CheckDqnWork(const dqn::DqnConfig& dqn, int eval_tracks, int eval_max_steps, const JobLimits& limits);
+
+// The caps, for GET /v1/limits.
+nlohmann::json LimitsJson(const JobLimits& limits);
+
+}  // namespace ra::service
