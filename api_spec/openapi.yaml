@@ -223,6 +223,7 @@ components:
         started_at: {type: [string, "null"], format: date-time}
         finished_at: {type: [string, "null"], format: date-time}
         attempts: {type: integer, description: Times a worker claimed it (2 after a crash and re-run).}
+        crashes: {type: integer, description: 'Attempts that ended without an outcome (worker crash, lost lease, server restart); at max_attempts the job fails with "crashed N times: <cause>".'}
         cancel_requested: {type: boolean}
         config: {type: object, description: The normalised config (absent in listings).}
         result: {type: [object, "null"], description: "rank: ranking, references, adaptive, config, wall_s, sim_steps; train: reward, training, evaluation, model; mpc: tracks; tune: best, trace, … (absent in listings)."}
@@ -279,6 +280,9 @@ components:
             ok: {type: boolean}
         kinds: {type: array, items: {type: string}}
         workers: {type: integer}
+        executor:
+          type: object
+          description: Where jobs run (mode process or thread) and, for worker processes, each one's pid, state (running, idle, down), job and crash streak.
         auth: {type: boolean}
     Limits:
       type: object

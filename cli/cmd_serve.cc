@@ -34,6 +34,8 @@ struct ServeArgs {
   double max_sim_steps = service::JobLimits{}.max_sim_steps;
   double max_train_work = service::JobLimits{}.max_train_work;
   std::int64_t max_track_points = service::JobLimits{}.max_track_points;
+  std::string isolation = "process";
+  service::WorkerProcessConfig process;
 };
 
 void SetUpLogging(const std::string& level) {
@@ -61,6 +63,8 @@ int RunServe(const ServeArgs& a) {
   config.http.max_body_bytes = a.max_body;
   config.http.threads = a.http_threads;
   config.workers = a.workers;
+  config.isolation = a.isolation == "thread" ? service::Isolation::kThread : service::Isolation::kProcess;
+  config.process = a.process;
   config.job_threads = a.job_threads;
   config.token = a.token;
   if (config.token.empty()) {
@@ -101,7 +105,35 @@ CommandRegistrar reg("serve", [](CLI::App& app, CliContext& ctx) {
   sub->add_option("--port", args->port, "TCP port; 0 picks a free one and prints it")
       ->check(CLI::Range(0, 65535))
       ->capture_default_str();
-  sub->add_option("--workers", args->workers, "Jobs run at once")->check(CLI::Range(1, 64))->capture_default_str();
+  sub->add_option("--workers", args->workers, "Worker processes (jobs run at once)")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  sub->add_option("--isolation", args->isolation,
+                  "process: jobs run in supervised worker processes; thread: inside the server (no crash containment)")
+      ->check(CLI::IsMember({"process", "thread"}))
+      ->capture_default_str();
+  sub->add_option("--max-attempts", args->process.max_attempts, "Crashes of a job's worker before the job fails")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  sub->add_option("--worker-memory-mb", args->process.memory_limit_mb,
+                  "Address-space limit per worker process, MiB (0 = none)")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 30))
+      ->capture_default_str();
+  sub->add_option("--cancel-grace", args->process.cancel_grace_s,
+                  "Seconds a cancelled job's worker may take to stop before it is killed")
+      ->check(CLI::Range(0.0, 600.0))
+      ->capture_default_str();
+  sub->add_option("--job-timeout", args->process.job_timeout_s, "Seconds a job may run before it is killed (0 = no limit)")
+      ->check(CLI::Range(0.0, 1e7))
+      ->capture_default_str();
+  sub->add_option("--lease", args->process.lease_s, "Claim lease, s (renewed by heartbeat)")
+      ->check(CLI::Range(0.5, 3600.0))
+      ->capture_default_str();
+  sub->add_option("--heartbeat", args->process.heartbeat_s, "Lease renewal interval, s")
+      ->check(CLI::Range(0.05, 600.0))
+      ->capture_default_str();
+  sub->add_flag("--fault-injection", args->process.fault_injection,
+                "Test only: accept the 'fault' job kind (abort, segv, hang, alloc on purpose)");
   sub->add_option("--token", args->token, "Bearer token required on mutating routes (default: env RA_TOKEN)");
   sub->add_option("--max-queue", args->max_queue, "Queued jobs beyond which submissions get 429")
       ->check(CLI::Range(1, 1000000))

@@ -15,6 +15,7 @@ void RegisterSystemRoutes(Router& router, ServiceContext& ctx) {
         {"store", {{"backend", ctx.store.Backend()}, {"schema_version", ctx.store.SchemaVersion()}, {"ok", ping.has_value()}}},
         {"kinds", kinds},
         {"workers", ctx.config.workers},
+        {"executor", ctx.workers.Describe()},
         {"auth", !ctx.config.token.empty()}};
     return JsonResponse(ping && !ctx.shutting_down.load() ? 200 : 503, body);
   });

@@ -31,6 +31,7 @@ std::string JobJson(const JobRecord& job, const JobViewOptions& options) {
   out += ",\"started_at\":" + OrNull(job.started_at);
   out += ",\"finished_at\":" + OrNull(job.finished_at);
   out += ",\"attempts\":" + std::to_string(job.attempts);
+  out += ",\"crashes\":" + std::to_string(job.crashes);
   out += ",\"cancel_requested\":";
   out += job.cancel_requested ? "true" : "false";
   if (options.config) out += ",\"config\":" + (job.config_json.empty() ? std::string("null") : job.config_json);

@@ -91,6 +91,20 @@ std::string Metrics::Render(const std::vector<JobCount>& counts, std::int64_t qu
   line("# HELP ra_job_queue_depth Jobs waiting for a worker.");
   line("# TYPE ra_job_queue_depth gauge");
   line(fmt::format("ra_job_queue_depth {}", queue_depth));
+  line("# HELP ra_workers Worker processes by state.");
+  line("# TYPE ra_workers gauge");
+  line(fmt::format("ra_workers{{state=\"running\"}} {}", workers_running_.load()));
+  line(fmt::format("ra_workers{{state=\"idle\"}} {}", workers_idle_.load()));
+  line(fmt::format("ra_workers{{state=\"down\"}} {}", workers_down_.load()));
+  line("# HELP ra_worker_crashes_total Worker processes that died abnormally (signal or non-zero exit).");
+  line("# TYPE ra_worker_crashes_total counter");
+  line(fmt::format("ra_worker_crashes_total {}", worker_crashes_.load()));
+  line("# HELP ra_worker_kills_total Worker processes the supervisor killed, by reason.");
+  line("# TYPE ra_worker_kills_total counter");
+  {
+    std::lock_guard lock(jobs_mu_);
+    for (const auto& [reason, n] : kills_) line(fmt::format("ra_worker_kills_total{{reason=\"{}\"}} {}", reason, n));
+  }
   line("# HELP ra_jobs_running_local Jobs running on this process's workers.");
   line("# TYPE ra_jobs_running_local gauge");
   line(fmt::format("ra_jobs_running_local {}", running_local_.load(std::memory_order_relaxed)));

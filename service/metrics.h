@@ -10,6 +10,9 @@
 //   ra_jobs_finished_total{kind,state}                    counter
 //   ra_job_duration_seconds_sum/_count{kind}              summary-like counters
 //   ra_sim_steps_total                                    counter (simulator steps run by jobs)
+//   ra_workers{state}                                     gauge (worker processes: running, idle, down)
+//   ra_worker_crashes_total                               counter (worker processes that died abnormally)
+//   ra_worker_kills_total{reason}                         counter (cancel, deadline, lease, shutdown)
 //   ra_up, ra_build_info{version}
 #pragma once
 
@@ -38,6 +41,16 @@ class Metrics {
   void AddSimSteps(std::int64_t steps) { sim_steps_.fetch_add(steps, std::memory_order_relaxed); }
   void JobFinished(const std::string& kind, JobState state, double seconds);
   void SetRunningLocal(int n) { running_local_.store(n, std::memory_order_relaxed); }
+  void SetWorkers(int running, int idle, int down) {
+    workers_running_.store(running);
+    workers_idle_.store(idle);
+    workers_down_.store(down);
+  }
+  void WorkerCrashed() { worker_crashes_.fetch_add(1); }
+  void WorkerKilled(const std::string& reason) {
+    std::lock_guard lock(jobs_mu_);
+    ++kills_[reason];
+  }
 
   // The exposition text; `counts` from the store (jobs by kind and state).
   std::string Render(const std::vector<JobCount>& counts, std::int64_t queue_depth) const;
@@ -56,6 +69,9 @@ class Metrics {
   RouteStats unmatched_{.method = "", .route = "unmatched"};
   std::atomic<std::int64_t> sim_steps_{0};
   std::atomic<int> running_local_{0};
+  std::atomic<int> workers_running_{0}, workers_idle_{0}, workers_down_{0};
+  std::atomic<std::uint64_t> worker_crashes_{0};
+  std::map<std::string, std::uint64_t> kills_;  // reason → count (under jobs_mu_)
   mutable std::mutex jobs_mu_;
   std::map<std::pair<std::string, std::string>, std::uint64_t> finished_;  // (kind, state)
   std::map<std::string, std::pair<double, std::uint64_t>> durations_;       // kind → (sum s, n)

@@ -2,7 +2,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include "service/fault_kind.h"
 #include "service/handlers.h"
+#include "service/worker_pool.h"
+#include "service/worker_supervisor.h"
 
 namespace ra::service {
 
@@ -21,13 +24,18 @@ Result<std::unique_ptr<Service>> Service::Create(ServiceConfig config) {
   if (!store) return std::unexpected(store.error());
   s->store_ = std::move(*store);
   // Jobs left running by a crash: run them again (results are deterministic).
-  auto recovered = s->store_->RecoverAbandoned();
+  auto recovered = s->store_->RecoverAbandoned(s->config_.process.max_attempts);
   if (!recovered) return std::unexpected(recovered.error());
   if (*recovered > 0) spdlog::warn("event=recovered requeued={} reason=\"left running by a previous process\"", *recovered);
 
   RegisterBuiltinKinds(s->kinds_);
   for (const auto& k : s->config_.extra_kinds) s->kinds_.Add(k);
-  s->workers_ = std::make_unique<WorkerPool>(s->config_, *s->store_, s->kinds_, s->metrics_, s->events_);
+  if (s->config_.process.fault_injection) RegisterFaultKind(s->kinds_);
+  if (s->config_.isolation == Isolation::kProcess) {
+    s->workers_ = std::make_unique<WorkerSupervisor>(s->config_, *s->store_, s->metrics_, s->events_);
+  } else {
+    s->workers_ = std::make_unique<WorkerPool>(s->config_, *s->store_, s->kinds_, s->metrics_, s->events_);
+  }
   s->context_.reset(new ServiceContext{s->config_, *s->store_, s->metrics_, s->kinds_, *s->workers_, s->events_,
                                        s->shutting_down_});
   RegisterAllRoutes(s->router_, *s->context_);
@@ -52,8 +60,8 @@ Result<int> Service::Start() {
   if (!http_->WaitUntilServing(10.0)) {
     return MakeError(ErrorKind::kIo, "serve_failed", "the HTTP server did not start accepting within 10 s");
   }
-  spdlog::info("event=listening host={} port={} workers={} db=\"{}\" auth={}", config_.http.host, port_,
-               config_.workers, config_.db_path, config_.token.empty() ? "off" : "on");
+  spdlog::info("event=listening host={} port={} workers={} isolation={} db=\"{}\" auth={}", config_.http.host, port_,
+               config_.workers, config_.isolation == Isolation::kProcess ? "process" : "thread", config_.db_path, config_.token.empty() ? "off" : "on");
   return port_;
 }
 

@@ -21,7 +21,7 @@
 #include "service/service_config.h"
 #include "service/service_context.h"
 #include "service/store/store.h"
-#include "service/worker_pool.h"
+#include "service/job_executor.h"
 
 namespace ra::service {
 
@@ -51,7 +51,7 @@ class Service {
   JobKindRegistry kinds_;
   JobEvents events_;
   std::atomic<bool> shutting_down_{false};
-  std::unique_ptr<WorkerPool> workers_;
+  std::unique_ptr<JobExecutor> workers_;
   std::unique_ptr<ServiceContext> context_;
   Router router_;
   std::unique_ptr<RequestPipeline> pipeline_;

@@ -28,10 +28,28 @@ struct JobLimits {
 
 class JobKind;
 
+// Where jobs run: worker processes the server supervises (a crash, hang or runaway
+// allocation ends one attempt of one job), or threads of the server (embedding, tests
+// with in-process kinds; no containment).
+enum class Isolation { kProcess, kThread };
+
+struct WorkerProcessConfig {
+  std::string binary;                 // the rewardaudit executable ("" = this one, /proc/self/exe)
+  int max_attempts = 3;               // crashes (or lost leases) before a job fails for good
+  std::int64_t memory_limit_mb = 4096;  // address-space limit per worker (RLIMIT_AS); 0 = none
+  double cancel_grace_s = 0.5;        // a cancelled job's worker is killed if still running after this
+  double job_timeout_s = 3600;        // a job running longer is killed and fails; 0 = no deadline
+  double lease_s = 10;                // claim lease, renewed every heartbeat_s
+  double heartbeat_s = 1;             // lease renewal (and cancel check) interval
+  bool fault_injection = false;       // test only: the "fault" job kind (abort, segv, hang, alloc)
+};
+
 struct ServiceConfig {
   std::string db_path = "rewardaudit.db";  // SQLite file, created when missing
   HttpServerOptions http;                  // host, port, body limit, threads
-  int workers = 1;                         // jobs run at once
+  int workers = 1;                         // jobs run at once (worker processes or threads)
+  Isolation isolation = Isolation::kThread;  // `serve` uses kProcess
+  WorkerProcessConfig process;             // worker processes (isolation kProcess)
   int job_threads = 0;                     // threads per job (0 = all cores)
   std::string token;                       // bearer token for mutating routes; empty = open
   int max_queue = 100;                     // queued jobs beyond which submissions get 429

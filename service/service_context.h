@@ -9,7 +9,7 @@
 #include "service/metrics.h"
 #include "service/service_config.h"
 #include "service/store/store.h"
-#include "service/worker_pool.h"
+#include "service/job_executor.h"
 
 namespace ra::service {
 
@@ -18,7 +18,7 @@ struct ServiceContext {
   Store& store;
   Metrics& metrics;
   const JobKindRegistry& kinds;
-  WorkerPool& workers;
+  JobExecutor& workers;
   JobEvents& events;
   std::atomic<bool>& shutting_down;
   std::atomic<int> long_polls{0};  // requests currently waiting in ?wait=

@@ -5,7 +5,8 @@
 #include <spdlog/spdlog.h>
 
 #include "service/api_error.h"
-#include "service/progress_reporter.h"
+#include "service/job_execution.h"
+#include "service/log_escape.h"
 
 namespace ra::service {
 
@@ -84,7 +85,7 @@ void WorkerPool::Loop(int index) {
 }
 
 void WorkerPool::RunJob(const JobRecord& job) {
-  auto slot = std::make_shared<Slot>();
+  auto slot = std::make_shared<ExecutionFlags>();
   {
     std::lock_guard lock(mu_);
     running_[job.id] = slot;
@@ -92,30 +93,17 @@ void WorkerPool::RunJob(const JobRecord& job) {
   }
   const auto start = Clock::now();
   spdlog::info("event=job_start job={} kind={} attempt={}", job.id, job.kind, job.attempts);
-  Result<JobOutput> output = MakeError(ErrorKind::kInternal, "unknown_kind",
-                                       "this server cannot run jobs of kind '" + job.kind + "'");
-  const JobKind* kind = kinds_.Find(job.kind);
-  auto config = nlohmann::json::parse(job.config_json, nullptr, false);
-  if (kind != nullptr && !config.is_discarded()) {
-    ProgressReporter progress(store_, events_, job.id, config_.progress_interval_s, slot->cancel);
-    RunControl control;
-    control.cancel = &slot->cancel;
-    control.on_progress = [&progress](double f) { progress.Report(f); };
-    try {
-      output = kind->Run(JobContext{config, control, config_.job_threads});
-    } catch (const std::exception& e) {
-      output = MakeError(ErrorKind::kInternal, "engine_exception", std::string("the engine threw: ") + e.what());
-    }
-    if (!output && slot->cancel.load() && output.error().kind != ErrorKind::kCancelled) {
-      // An engine that noticed the flag late may fail otherwise; the cancel wins.
-      output = MakeError(ErrorKind::kCancelled, "cancelled", "cancelled");
-    }
-    if (output && slot->requeue.load()) {
-      slot->requeue.store(false);  // it finished after all: keep the result
-    }
-  }
+  Result<JobOutput> output = ExecuteJob(job, kinds_, store_, events_,
+                                        {config_.progress_interval_s, config_.job_threads}, *slot);
+  if (output && slot->requeue.load()) slot->requeue.store(false);  // it finished after all: keep the result
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  WriteOutcome(job, std::move(output), *slot, seconds);
+  const WrittenOutcome w = WriteJobOutcome(store_, job, std::move(output), *slot, "");
+  if (!w.requeued) {
+    metrics_.AddSimSteps(w.sim_steps);
+    metrics_.JobFinished(job.kind, w.state, seconds);
+    spdlog::info("event=job_end job={} kind={} state={} seconds={:.3f}{}", job.id, job.kind, JobStateName(w.state),
+                 seconds, w.error_message.empty() ? "" : " error=\"" + LogEscape(w.error_message) + "\"");
+  }
   {
     std::lock_guard lock(mu_);
     running_.erase(job.id);
@@ -125,36 +113,11 @@ void WorkerPool::RunJob(const JobRecord& job) {
   events_.Notify();
 }
 
-void WorkerPool::WriteOutcome(const JobRecord& job, Result<JobOutput> output, const Slot& slot,
-                              double seconds) {
-  if (!output && output.error().kind == ErrorKind::kCancelled && slot.requeue.load()) {
-    if (auto s = store_.RequeueJob(job.id); !s) {
-      spdlog::error("event=requeue_failed job={} error=\"{}\"", job.id, s.error().message);
-    }
-    spdlog::info("event=job_requeued job={} reason=shutdown", job.id);
-    return;
-  }
-  JobOutcome outcome;
-  if (output) {
-    outcome.state = JobState::kSucceeded;
-    outcome.result_json = DumpJson(output->result);
-    for (auto& a : output->artifacts) {
-      outcome.artifacts.push_back({a.id, job.id, a.name, a.kind, a.content_type, 0, "", std::move(a.data)});
-    }
-    metrics_.AddSimSteps(output->sim_steps);
-  } else {
-    outcome.state = output.error().kind == ErrorKind::kCancelled ? JobState::kCancelled : JobState::kFailed;
-    outcome.error_json = DumpJson(ErrorJson(output.error()));
-  }
-  if (auto s = store_.FinishJob(job.id, outcome); !s) {
-    spdlog::error("event=finish_failed job={} error=\"{}\"", job.id, s.error().message);
-    (void)store_.RequeueJob(job.id);  // never leave it running
-    return;
-  }
-  metrics_.JobFinished(job.kind, outcome.state, seconds);
-  spdlog::info("event=job_end job={} kind={} state={} seconds={:.3f}{}", job.id, job.kind,
-               JobStateName(outcome.state), seconds,
-               output ? "" : " error=\"" + output.error().message + "\"");
+nlohmann::json WorkerPool::Describe() const {
+  std::lock_guard lock(mu_);
+  nlohmann::json running = nlohmann::json::array();
+  for (const auto& [id, _] : running_) running.push_back(id);
+  return {{"mode", "thread"}, {"count", std::max(1, config_.workers)}, {"running", running}};
 }
 
 }  // namespace ra::service

@@ -1,4 +1,4 @@
-// The bounded worker pool: `workers` threads, each claiming the oldest queued job from
+// In-process workers (isolation "thread", for embedding and tests): `workers` threads, each claiming the oldest queued job from
 // the store (one atomic statement), running it through its kind and writing the outcome.
 // Long work never runs on an HTTP thread. Cancellation reaches a running job through
 // its RunControl flag; shutdown lets running jobs finish within a grace period, then
@@ -16,6 +16,8 @@
 #include <vector>
 
 #include "service/job_events.h"
+#include "service/job_execution.h"
+#include "service/job_executor.h"
 #include "service/job_kind.h"
 #include "service/metrics.h"
 #include "service/service_config.h"
@@ -23,30 +25,26 @@
 
 namespace ra::service {
 
-class WorkerPool {
+class WorkerPool final : public JobExecutor {
  public:
   WorkerPool(const ServiceConfig& config, Store& store, const JobKindRegistry& kinds,
              Metrics& metrics, JobEvents& events);
   ~WorkerPool();
 
-  void Start();
+  void Start() override;
   // Wakes an idle worker (a job was queued).
-  void Notify();
+  void Notify() override;
   // Sets the cancel flag of a job running here; false when it does not run here.
-  bool CancelRunning(const std::string& job_id);
+  bool CancelRunning(const std::string& job_id) override;
   // Stops claiming; waits up to the grace period for running jobs, then cancels and
   // re-queues them; joins the threads.
-  void Shutdown();
-  int Running() const;
+  void Shutdown() override;
+  int Running() const override;
+  nlohmann::json Describe() const override;
 
  private:
-  struct Slot {
-    std::atomic<bool> cancel{false};  // the engine's RunControl flag
-    std::atomic<bool> requeue{false}; // cancelled by shutdown: back to the queue
-  };
   void Loop(int index);
   void RunJob(const JobRecord& job);
-  void WriteOutcome(const JobRecord& job, Result<JobOutput> output, const Slot& slot, double seconds);
 
   const ServiceConfig& config_;
   Store& store_;
@@ -60,7 +58,7 @@ class WorkerPool {
   std::condition_variable idle_;
   bool stopping_ = false;
   bool pending_ = false;  // a Notify() since the last claim attempt
-  std::map<std::string, std::shared_ptr<Slot>> running_;
+  std::map<std::string, std::shared_ptr<ExecutionFlags>> running_;
 };
 
 }  // namespace ra::service

@@ -8,7 +8,7 @@
 namespace ra::service {
 namespace {
 
-constexpr std::array<Migration, 2> kMigrations = {{
+constexpr std::array<Migration, 3> kMigrations = {{
     {1, "rewards, jobs, job_rewards, artifacts",
      R"sql(
 CREATE TABLE rewards (
@@ -66,6 +66,14 @@ CREATE TABLE meta (
   key    TEXT PRIMARY KEY,
   value  TEXT NOT NULL
 );
+)sql"},
+    {3, "leases, crash counts and the last attempt's cause on jobs",
+     R"sql(
+ALTER TABLE jobs ADD COLUMN lease_owner TEXT;
+ALTER TABLE jobs ADD COLUMN lease_expires_ms INTEGER;
+ALTER TABLE jobs ADD COLUMN crashes INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE jobs ADD COLUMN last_error TEXT;
+CREATE INDEX jobs_lease ON jobs (state, lease_expires_ms);
 )sql"},
 }};
 

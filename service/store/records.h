@@ -56,6 +56,29 @@ struct JobRecord {
   std::string error_json;            // empty unless failed / cancelled
   int attempts = 0;                  // times claimed by a worker
   bool cancel_requested = false;     // a cancel arrived while running
+  int crashes = 0;                   // attempts that ended without an outcome (crash, lost lease, restart)
+  std::string lease_owner;           // worker holding the running job's lease; empty otherwise
+};
+
+// A claim under a lease: the worker must renew it (heartbeat) before it expires, or the
+// job goes back to the queue (or fails after too many crashes). Empty owner: no lease
+// (in-process workers, which die with the server and are recovered at start-up).
+struct LeaseRequest {
+  std::string owner;    // unique per worker process ("w<pid>-<slot>-<n>")
+  double lease_s = 0;   // lease length, s; 0 = none
+};
+
+struct LeaseStatus {
+  bool held = false;              // the job still runs under this owner's lease
+  bool cancel_requested = false;  // a cancel arrived meanwhile
+};
+
+// What became of a running job whose attempt ended without an outcome.
+struct AbandonedJob {
+  std::string job_id;
+  std::string owner;        // the lease holder it was taken from
+  JobState state = JobState::kQueued;  // queued again, or failed after max_attempts
+  int crashes = 0;
 };
 
 struct NewJob {
@@ -95,6 +118,7 @@ struct JobOutcome {
   std::string result_json;
   std::string error_json;
   std::vector<ArtifactRecord> artifacts;  // ids and created_at filled by the store
+  std::string lease_owner;  // when set, written only while this owner holds the lease (fencing)
 };
 
 enum class CancelOutcome {

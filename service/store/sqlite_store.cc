@@ -4,8 +4,11 @@
 #include <sqlite3.h>
 
 #include <algorithm>
+#include <chrono>
 #include <limits>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "service/store/connection_pool.h"
 #include "service/store/ids.h"
@@ -23,7 +26,7 @@ using sqlite::Transaction;
 
 constexpr const char* kJobColumns =
     "seq, id, kind, state, progress, eta_s, created_at, started_at, finished_at, config, "
-    "config_hash, result, error, attempts, cancel_requested";
+    "config_hash, result, error, attempts, cancel_requested, crashes, lease_owner";
 constexpr const char* kRewardColumns = "seq, id, name, source, params, spec, created_at";
 constexpr const char* kArtifactColumns = "id, job_id, name, kind, content_type, size, created_at";
 
@@ -44,6 +47,8 @@ JobRecord ReadJob(const Statement& s) {
   j.error_json = s.Text(12);
   j.attempts = static_cast<int>(s.Int(13));
   j.cancel_requested = s.Int(14) != 0;
+  j.crashes = static_cast<int>(s.Int(15));
+  j.lease_owner = s.Text(16);
   return j;
 }
 
@@ -77,6 +82,20 @@ std::unexpected<Error> NotFound(std::string_view what, std::string_view id) {
   do {                                                 \
     if (auto _s = (expr); !_s) return std::unexpected(_s.error()); \
   } while (0)
+
+std::int64_t NowMs() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+std::int64_t LeaseUntil(double lease_s) { return NowMs() + static_cast<std::int64_t>(lease_s * 1000); }
+
+// The error a job gets when its attempts keep ending without an outcome.
+std::string CrashedError(int crashes, const std::string& cause) {
+  return nlohmann::json{{"code", "worker_crashed"},
+                        {"message", "crashed " + std::to_string(crashes) + (crashes == 1 ? " time: " : " times: ") + cause}}
+      .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
 
 class SqliteStore final : public Store {
  public:
@@ -274,23 +293,95 @@ class SqliteStore final : public Store {
     return page;
   }
 
-  Result<std::optional<JobRecord>> ClaimNextJob() override {
+  using Store::ClaimNextJob;
+  using Store::RecoverAbandoned;
+
+  Result<std::optional<JobRecord>> ClaimNextJob(const LeaseRequest& lease) override {
     auto c = pool_->Writer();
     const std::string now = NowRfc3339();
     // One statement: the sub-select and the update cannot interleave with another claim.
     RA_TRY_STMT(q, *c,
                 std::string("UPDATE jobs SET state = 'running', started_at = ?, updated_at = ?, "
-                            "attempts = attempts + 1, progress = 0, eta_s = NULL "
+                            "attempts = attempts + 1, progress = 0, eta_s = NULL, "
+                            "lease_owner = ?, lease_expires_ms = ? "
                             "WHERE seq = (SELECT seq FROM jobs WHERE state = 'queued' "
                             "ORDER BY seq ASC LIMIT 1) AND state = 'queued' RETURNING ") +
                     kJobColumns);
-    q.Bind(1, now).Bind(2, now);
+    q.Bind(1, now).Bind(2, now).BindTextOrNull(3, lease.owner);
+    if (lease.lease_s > 0) {
+      q.Bind(4, LeaseUntil(lease.lease_s));
+    } else {
+      q.BindOptional(4, std::nullopt);
+    }
     auto row = q.Step();
     if (!row) return std::unexpected(row.error());
     if (!*row) return std::optional<JobRecord>();
     JobRecord j = ReadJob(q);
     RA_TRY(q.Run());  // finish the statement so the write commits
     return std::optional<JobRecord>(std::move(j));
+  }
+
+  Result<LeaseStatus> RenewLease(std::string_view id, std::string_view owner, double lease_s) override {
+    auto c = pool_->Writer();
+    RA_TRY_STMT(q, *c,
+                "UPDATE jobs SET lease_expires_ms = ? WHERE id = ? AND state = 'running' AND lease_owner = ? "
+                "RETURNING cancel_requested");
+    q.Bind(1, LeaseUntil(lease_s)).Bind(2, id).Bind(3, owner);
+    auto row = q.Step();
+    if (!row) return std::unexpected(row.error());
+    LeaseStatus out;
+    out.held = *row;
+    out.cancel_requested = *row && q.Int(0) != 0;
+    if (*row) RA_TRY(q.Run());
+    return out;
+  }
+
+  Result<std::optional<AbandonedJob>> AbandonLease(std::string_view owner, const std::string& cause,
+                                                   int max_attempts) override {
+    auto c = pool_->Writer();
+    Transaction tx(*c);
+    RA_TRY(tx.Begin());
+    std::string id;
+    {
+      RA_TRY_STMT(q, *c, "SELECT id FROM jobs WHERE state = 'running' AND lease_owner = ? LIMIT 1");
+      q.Bind(1, owner);
+      auto row = q.Step();
+      if (!row) return std::unexpected(row.error());
+      if (!*row) return std::optional<AbandonedJob>();
+      id = q.Text(0);
+      q.Reset();
+    }
+    auto out = Abandon(*c, id, cause, max_attempts);
+    if (!out) return std::unexpected(out.error());
+    RA_TRY(tx.Commit());
+    return std::optional<AbandonedJob>(std::move(*out));
+  }
+
+  Result<std::vector<AbandonedJob>> ExpireLeases(int max_attempts) override {
+    auto c = pool_->Writer();
+    Transaction tx(*c);
+    RA_TRY(tx.Begin());
+    std::vector<std::pair<std::string, std::int64_t>> expired;
+    {
+      RA_TRY_STMT(q, *c,
+                  "SELECT id, lease_expires_ms FROM jobs WHERE state = 'running' AND lease_expires_ms IS NOT NULL "
+                  "AND lease_expires_ms < ?");
+      q.Bind(1, NowMs());
+      for (;;) {
+        auto row = q.Step();
+        if (!row) return std::unexpected(row.error());
+        if (!*row) break;
+        expired.emplace_back(q.Text(0), q.Int(1));
+      }
+    }
+    std::vector<AbandonedJob> out;
+    for (const auto& [id, until] : expired) {
+      auto a = Abandon(*c, id, "its worker stopped renewing its lease (no heartbeat)", max_attempts);
+      if (!a) return std::unexpected(a.error());
+      out.push_back(std::move(*a));
+    }
+    RA_TRY(tx.Commit());
+    return out;
   }
 
   Result<bool> UpdateProgress(std::string_view id, double progress,
@@ -316,10 +407,11 @@ class SqliteStore final : public Store {
       RA_TRY_STMT(u, *c,
                   "UPDATE jobs SET state = ?, result = ?, error = ?, eta_s = NULL, "
                   "progress = CASE WHEN ? = 'succeeded' THEN 1 ELSE progress END, "
-                  "finished_at = ?, updated_at = ? WHERE id = ? AND state = 'running'");
+                  "finished_at = ?, updated_at = ?, lease_owner = NULL, lease_expires_ms = NULL "
+                  "WHERE id = ? AND state = 'running' AND (? = '' OR lease_owner = ?)");
       u.Bind(1, JobStateName(out.state)).BindTextOrNull(2, out.result_json);
       u.BindTextOrNull(3, out.error_json).Bind(4, JobStateName(out.state));
-      u.Bind(5, now).Bind(6, now).Bind(7, id);
+      u.Bind(5, now).Bind(6, now).Bind(7, id).Bind(8, out.lease_owner).Bind(9, out.lease_owner);
       RA_TRY(u.Run());
       if (u.Changes() == 0) {
         return MakeError(ErrorKind::kConflict, "job_not_running",
@@ -343,13 +435,13 @@ class SqliteStore final : public Store {
     auto c = pool_->Writer();
     RA_TRY_STMT(u, *c,
                 "UPDATE jobs SET state = 'queued', progress = 0, eta_s = NULL, started_at = NULL, "
-                "updated_at = ? WHERE id = ? AND state = 'running'");
+                "lease_owner = NULL, lease_expires_ms = NULL, updated_at = ? WHERE id = ? AND state = 'running'");
     u.Bind(1, NowRfc3339()).Bind(2, id);
     RA_TRY(u.Run());
     return {};
   }
 
-  Result<int> RecoverAbandoned() override {
+  Result<int> RecoverAbandoned(int max_attempts) override {
     auto c = pool_->Writer();
     Transaction tx(*c);
     RA_TRY(tx.Begin());
@@ -362,12 +454,22 @@ class SqliteStore final : public Store {
       u.Bind(1, now).Bind(2, now);
       RA_TRY(u.Run());
     }
-    RA_TRY_STMT(r, *c,
-                "UPDATE jobs SET state = 'queued', progress = 0, eta_s = NULL, started_at = NULL, "
-                "updated_at = ? WHERE state = 'running'");
-    r.Bind(1, now);
-    RA_TRY(r.Run());
-    const int n = r.Changes();
+    std::vector<std::string> running;
+    {
+      RA_TRY_STMT(q, *c, "SELECT id FROM jobs WHERE state = 'running'");
+      for (;;) {
+        auto row = q.Step();
+        if (!row) return std::unexpected(row.error());
+        if (!*row) break;
+        running.push_back(q.Text(0));
+      }
+    }
+    int n = 0;
+    for (const std::string& id : running) {
+      auto a = Abandon(*c, id, "the server stopped while it ran", max_attempts);
+      if (!a) return std::unexpected(a.error());
+      if (a->state == JobState::kQueued) ++n;
+    }
     RA_TRY(tx.Commit());
     return n;
   }
@@ -469,6 +571,32 @@ class SqliteStore final : public Store {
   }
 
  private:
+  // Inside a write transaction: running job `id` lost its attempt; crashes + 1, then queued
+  // again or failed for good at `max_attempts`.
+  Result<AbandonedJob> Abandon(Connection& c, const std::string& id, const std::string& cause, int max_attempts) {
+    const std::string now = NowRfc3339();
+    RA_TRY_STMT(q, c, "SELECT crashes, COALESCE(lease_owner, '') FROM jobs WHERE id = ?");
+    q.Bind(1, id);
+    auto row = q.Step();
+    if (!row) return std::unexpected(row.error());
+    if (!*row) return NotFound("job", id);
+    AbandonedJob out{id, q.Text(1), JobState::kQueued, static_cast<int>(q.Int(0)) + 1};
+    q.Reset();
+    const bool fail = out.crashes >= max_attempts;
+    out.state = fail ? JobState::kFailed : JobState::kQueued;
+    RA_TRY_STMT(u, c,
+                "UPDATE jobs SET state = ?, crashes = ?, last_error = ?, error = ?, lease_owner = NULL, "
+                "lease_expires_ms = NULL, progress = CASE WHEN ? THEN progress ELSE 0 END, eta_s = NULL, "
+                "started_at = CASE WHEN ? THEN started_at ELSE NULL END, finished_at = ?, updated_at = ? "
+                "WHERE id = ? AND state = 'running'");
+    u.Bind(1, JobStateName(out.state)).Bind(2, std::int64_t{out.crashes}).Bind(3, cause);
+    u.BindTextOrNull(4, fail ? CrashedError(out.crashes, cause) : std::string());
+    u.Bind(5, std::int64_t{fail}).Bind(6, std::int64_t{fail});
+    u.BindTextOrNull(7, fail ? now : std::string()).Bind(8, now).Bind(9, id);
+    RA_TRY(u.Run());
+    return out;
+  }
+
   Result<JobRecord> SelectJob(Connection& c, std::string_view id) {
     RA_TRY_STMT(q, c, std::string("SELECT ") + kJobColumns + " FROM jobs WHERE id = ?");
     q.Bind(1, id);

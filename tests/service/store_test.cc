@@ -131,7 +131,7 @@ TEST(SqliteStore, ClaimIsFifoAndFinishWritesArtifactsAtomically) {
   auto cancel = store->UpdateProgress(first->id, 0.5, 3.0);
   ASSERT_TRUE(cancel);
   EXPECT_FALSE(*cancel);
-  JobOutcome out{JobState::kSucceeded, R"({"ok":true})", "", {}};
+  JobOutcome out{JobState::kSucceeded, R"({"ok":true})", "", {}, ""};
   out.artifacts.push_back({"", "", "a.csv", "trajectory", "text/csv", 0, "", "x,y\n1,2\n"});
   ASSERT_TRUE(store->FinishJob(first->id, out));
   auto done = store->GetJob(first->id);

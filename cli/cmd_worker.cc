@@ -1,0 +1,52 @@
+// `rewardaudit worker`: one worker process (service/worker_process.h). `serve` starts
+// these itself (`--supervised`); started by hand it claims jobs from the given store
+// until SIGTERM or SIGINT, finishing the job it runs.
+#include <memory>
+#include <string>
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "cli/command_registry.h"
+#include "service/worker_process.h"
+
+namespace ra::cli {
+namespace {
+
+CommandRegistrar reg("worker", [](CLI::App& app, CliContext& ctx) {
+  auto o = std::make_shared<service::WorkerProcessOptions>();
+  o->db_path = "rewardaudit.db";
+  o->worker_id = "";
+  auto level = std::make_shared<std::string>("info");
+  CLI::App* sub = app.add_subcommand("worker", "Run jobs from the store (serve starts these itself)");
+  sub->add_option("--db", o->db_path, "Store the jobs are claimed from")->capture_default_str();
+  sub->add_option("--worker-id", o->worker_id, "Lease owner name (default: w<pid>)");
+  sub->add_option("--lease", o->lease_s, "Lease length, s")->check(CLI::Range(0.5, 3600.0))->capture_default_str();
+  sub->add_option("--heartbeat", o->heartbeat_s, "Lease renewal interval, s")
+      ->check(CLI::Range(0.05, 600.0))
+      ->capture_default_str();
+  sub->add_option("--memory-limit-mb", o->memory_limit_mb, "Address-space limit (RLIMIT_AS), MiB; 0 = none")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 30))
+      ->capture_default_str();
+  sub->add_option("--job-threads", o->job_threads, "Threads per job (0 = all cores)")
+      ->check(CLI::Range(0, 256))
+      ->capture_default_str();
+  sub->add_option("--progress-interval", o->progress_interval_s, "Least time between progress writes, s")
+      ->check(CLI::Range(0.001, 60.0));
+  sub->add_flag("--supervised", o->supervised, "Commands on stdin, status lines on --status-fd (set by serve)");
+  sub->add_option("--status-fd", o->status_fd, "File descriptor for status lines (supervised)");
+  sub->add_flag("--fault-injection", o->fault_injection, "Test only: run the 'fault' job kind");
+  sub->add_option("--log-level", *level, "trace | debug | info | warn | error | off")->capture_default_str();
+  sub->callback([o, level, &ctx] {
+    auto logger = spdlog::stderr_color_mt("worker");
+    spdlog::set_default_logger(logger);
+    spdlog::set_pattern("ts=%Y-%m-%dT%H:%M:%S.%eZ level=%l %v", spdlog::pattern_time_type::utc);
+    spdlog::set_level(spdlog::level::from_str(*level));
+    spdlog::flush_on(spdlog::level::info);  // the supervisor reads our last lines after a crash
+    if (o->worker_id.empty()) o->worker_id = "w" + std::to_string(::getpid());
+    ctx.exit_code = service::RunWorkerProcess(*o);
+  });
+});
+
+}  // namespace
+}  // namespace ra::cli

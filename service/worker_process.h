@@ -1,0 +1,33 @@
+// `rewardaudit worker`: one worker process. It claims the oldest queued job from the
+// store under a lease, renews the lease by heartbeat (and learns of cancels that way),
+// runs the job through its kind and writes the outcome, fenced by the lease: a worker
+// that lost its lease (it stalled, the job was re-queued and claimed by another) writes
+// nothing. Supervised (`--supervised`, by `serve`): it reads commands on stdin (wake,
+// cancel <id>, stop, requeue), reports "claim <id>" / "end <id> <state> <s> <sim_steps>"
+// lines on `status_fd`, and exits when its supervisor goes away. It runs under an
+// address-space limit so a runaway allocation fails inside it, not on the machine.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace ra::service {
+
+struct WorkerProcessOptions {
+  std::string db_path;                // the store (SQLite file)
+  std::string worker_id;              // lease owner; unique per process
+  double lease_s = 10;                // lease length, s
+  double heartbeat_s = 1;             // renewal interval, s
+  std::int64_t memory_limit_mb = 0;   // RLIMIT_AS; 0 = none
+  int job_threads = 0;                // threads per job (0 = all cores)
+  double progress_interval_s = 0.25;  // least time between progress writes
+  bool supervised = false;            // commands on stdin, status on status_fd
+  int status_fd = -1;                 // where "claim"/"end" lines go (supervised)
+  bool fault_injection = false;       // register the test-only "fault" kind
+};
+
+// Runs until told to stop (stdin "stop", EOF, or SIGTERM/SIGINT when unsupervised);
+// the process exit code.
+int RunWorkerProcess(const WorkerProcessOptions& options);
+
+}  // namespace ra::service
