@@ -365,7 +365,7 @@ paths:
           content:
             application/json:
               schema: {$ref: '#/components/schemas/Limits'}
-              example: {jobs: {tracks_count: 1000, rewards_per_job: 16, mcts_iterations: 20000, mcts_depth: 1000, env_max_steps: 10000, dqn_steps: 2000000, tune_budget: 500, sim_steps_per_job: 5.0e10, train_work_per_job: 2.0e12, track_points: 4000000, replay_bytes: 1073741824}, http: {max_body_bytes: 1048576, max_head_bytes: 16384, max_headers: 100, head_timeout_s: 5, body_timeout_s: 30, max_json_depth: 64}, queue: {max_queued: 100, max_wait_s: 60}}
+              example: {jobs: {tracks_count: 1000, rewards_per_job: 16, mcts_iterations: 20000, mcts_depth: 1000, env_max_steps: 10000, dqn_steps: 2000000, tune_budget: 500, sim_steps_per_job: 5.0e10, train_work_per_job: 2.0e12, track_points: 4000000, replay_bytes: 1073741824, artifact_bytes: 268435456}, http: {max_body_bytes: 1048576, max_head_bytes: 16384, max_headers: 100, head_timeout_s: 5, body_timeout_s: 30, max_json_depth: 64}, queue: {max_queued: 100, max_wait_s: 60}}
   /metrics:
     get:
       operationId: metrics

@@ -35,6 +35,8 @@ CommandRegistrar reg("worker", [](CLI::App& app, CliContext& ctx) {
       ->check(CLI::Range(0.001, 60.0));
   sub->add_flag("--supervised", o->supervised, "Commands on stdin, status lines on --status-fd (set by serve)");
   sub->add_option("--status-fd", o->status_fd, "File descriptor for status lines (supervised)");
+  sub->add_option("--max-artifact-bytes", o->max_artifact_bytes, "Largest artifact a job may store")
+      ->check(CLI::Range(std::int64_t{1024}, std::int64_t{1} << 40));
   sub->add_flag("--fault-injection", o->fault_injection, "Test only: run the 'fault' job kind");
   sub->add_option("--log-level", *level, "trace | debug | info | warn | error | off")->capture_default_str();
   sub->callback([o, level, &ctx] {

@@ -26,6 +26,17 @@ Result<JobOutput> ExecuteJob(const JobRecord& job, const JobKindRegistry& kinds,
   } catch (const std::exception& e) {
     output = MakeError(ErrorKind::kInternal, "engine_exception", std::string("the engine threw: ") + e.what());
   }
+  if (output) {
+    for (const auto& a : output->artifacts) {
+      if (static_cast<std::int64_t>(a.data.size()) > options.max_artifact_bytes) {
+        output = MakeError(ErrorKind::kLimit, "artifact_too_large",
+                           "artifact " + a.name + " is " + std::to_string(a.data.size()) +
+                               " bytes, over this server's cap of " + std::to_string(options.max_artifact_bytes) +
+                               " bytes; lower the job's size (tracks, steps)");
+        break;
+      }
+    }
+  }
   if (!output && flags.cancel.load() && output.error().kind != ErrorKind::kCancelled) {
     // An engine that noticed the flag late may fail otherwise; the cancel wins.
     output = MakeError(ErrorKind::kCancelled, "cancelled", "cancelled");

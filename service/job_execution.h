@@ -23,6 +23,7 @@ struct ExecutionFlags {
 struct ExecutionOptions {
   double progress_interval_s = 0.25;  // least time between progress writes
   int threads = 0;                    // threads the engine may use (0 = all cores)
+  std::int64_t max_artifact_bytes = 256ll << 20;  // a larger artifact fails the job
 };
 
 // Runs `job` through its kind; what the engine throws becomes an error.

@@ -24,6 +24,7 @@ struct JobLimits {
   double max_train_work = 2e12;           // multiply-adds of a train job (≈ 30× the default run)
   std::int64_t max_track_points = 4000000;   // centerline samples per track (32 B each)
   std::int64_t max_replay_bytes = 1ll << 30; // DQN replay buffer
+  std::int64_t max_artifact_bytes = 256ll << 20;  // one artifact a job stores (the job fails beyond)
 };
 
 class JobKind;

@@ -138,7 +138,8 @@ nlohmann::json LimitsJson(const JobLimits& l) {
           {"sim_steps_per_job", l.max_sim_steps},
           {"train_work_per_job", l.max_train_work},
           {"track_points", l.max_track_points},
-          {"replay_bytes", l.max_replay_bytes}};
+          {"replay_bytes", l.max_replay_bytes},
+          {"artifact_bytes", l.max_artifact_bytes}};
 }
 
 }  // namespace ra::service

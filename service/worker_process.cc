@@ -131,7 +131,8 @@ void RunOne(Store& store, const JobKindRegistry& kinds, JobEvents& events, const
   bool done = false;
   std::thread beat([&] { Heartbeat(store, o, job.id, *flags, state, done); });
   const auto start = Clock::now();
-  Result<JobOutput> output = ExecuteJob(job, kinds, store, events, {o.progress_interval_s, o.job_threads}, *flags);
+  Result<JobOutput> output =
+      ExecuteJob(job, kinds, store, events, {o.progress_interval_s, o.job_threads, o.max_artifact_bytes}, *flags);
   if (output && flags->requeue.load()) flags->requeue.store(false);  // finished after all: keep it
   {
     std::lock_guard lock(state.mu);

@@ -24,6 +24,7 @@ struct WorkerProcessOptions {
   bool supervised = false;            // commands on stdin, status on status_fd
   int status_fd = -1;                 // where "claim"/"end" lines go (supervised)
   bool fault_injection = false;       // register the test-only "fault" kind
+  std::int64_t max_artifact_bytes = 256ll << 20;  // a larger artifact fails the job
 };
 
 // Runs until told to stop (stdin "stop", EOF, or SIGTERM/SIGINT when unsupervised);

@@ -295,7 +295,21 @@
     row.cells.created.title = job.created_at || '';
   }
 
+  // "Workers: 2 — 1 running, 1 idle" from /healthz (worker processes and their states).
+  function showWorkers(health) {
+    const ex = health && health.executor;
+    if (!ex || !Array.isArray(ex.workers)) {
+      $('workers').textContent = ex ? `Workers: ${ex.count} (in-process threads)` : '';
+      return;
+    }
+    const count = (s) => ex.workers.filter((w) => w.state === s).length;
+    const crashing = ex.workers.filter((w) => w.crash_streak > 0).length;
+    $('workers').textContent = `Workers: ${ex.workers.length} — ${count('running')} running, ${count('idle')} idle` +
+      (count('down') ? `, ${count('down')} restarting` : '') + (crashing ? ` · ${crashing} crashed recently` : '');
+  }
+
   async function refreshJobs() {
+    api('GET', '/healthz').then((r) => showWorkers(r.data), () => {});
     const { data } = await api('GET', jobsQuery());
     const jobs = (data && data.jobs) || [];
     const body = $('jobs-body');
@@ -532,7 +546,9 @@
       h('dt', {}, 'ETA'), eta,
       h('dt', {}, 'Created'), h('dd', {}, formatTime(job.created_at)),
       h('dt', {}, 'Started'), h('dd', {}, formatTime(job.started_at)),
-      h('dt', {}, 'Finished'), h('dd', {}, formatTime(job.finished_at)));
+      h('dt', {}, 'Finished'), h('dd', {}, formatTime(job.finished_at)),
+      h('dt', {}, 'Attempts'), h('dd', {}, `${job.attempts || 0}` +
+        (job.crashes ? ` (${job.crashes} ended by a worker crash)` : '')));
     const parts = [dl];
     if (!FINAL_STATES.has(job.state)) {
       parts.push(h('button', { type: 'button', class: 'secondary', onclick: () => cancelJob(job.id) }, 'Cancel job'));
