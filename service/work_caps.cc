@@ -72,21 +72,48 @@ double RankSimSteps(const mcts::RankConfig& rank, int candidates) {
   return static_cast<double>(candidates) * rank.tracks * per_episode;
 }
 
+namespace {
+
+// The rank config one ladder level runs (mcts/ladder.h sweeps exactly this field).
+mcts::RankConfig AtLevel(const mcts::RankConfig& rank, double level) {
+  mcts::RankConfig c = rank;
+  switch (rank.ladder->axis) {
+    case mcts::LadderAxis::kSpeed: c.env.speed = level; break;
+    case mcts::LadderAxis::kIterations: c.mcts.iterations = static_cast<int>(level); break;
+    case mcts::LadderAxis::kLaneHalfWidth: c.env.lane_half_width = level; break;
+  }
+  return c;
+}
+
+}  // namespace
+
 Status CheckRankWork(const mcts::RankConfig& rank, int candidates, const JobLimits& limits, double repeats,
                      const std::string& repeats_field) {
   if (auto s = CheckEnvSense(rank.env, "env", limits); !s) return s;
-  const double steps = RankSimSteps(rank, candidates) * repeats;
+  double steps = 0;
+  if (rank.ladder) {
+    // A ladder ranks on every level: each level's environment must make sense too.
+    for (double level : rank.ladder->levels) {
+      const mcts::RankConfig c = AtLevel(rank, level);
+      if (auto s = CheckEnvSense(c.env, "env (ladder level " + fmt::format("{}", level) + ")", limits); !s) return s;
+      steps += RankSimSteps(c, candidates);
+    }
+  } else {
+    steps = RankSimSteps(rank, candidates);
+  }
+  steps *= repeats;
   if (steps <= limits.max_sim_steps) return {};
   const std::string budget = rank.mcts.budget == mcts::BudgetKind::kSimSteps
                                  ? fmt::format("{} mcts.sim_steps", rank.mcts.sim_steps)
                                  : fmt::format("{} mcts.iterations × {} mcts.depth", rank.mcts.iterations,
                                                rank.mcts.depth);
+  std::string extra = repeats_field.empty() ? "" : fmt::format(" × {} {}", repeats, repeats_field);
+  if (rank.ladder) extra += fmt::format(", summed over {} ladder.levels", rank.ladder->levels.size());
   return OverLimit("tracks.count",
                    fmt::format("the job would run about {:.3g} simulator steps ({} rewards × {} tracks.count × {} "
                                "env.max_steps × {}{}), over this server's cap of {:.3g} (--max-sim-steps); lower "
                                "tracks.count, mcts.iterations or env.max_steps",
-                               steps, candidates, rank.tracks, rank.env.max_steps, budget,
-                               repeats_field.empty() ? "" : fmt::format(" × {} {}", repeats, repeats_field),
+                               steps, candidates, rank.tracks, rank.env.max_steps, budget, extra,
                                limits.max_sim_steps));
 }
 

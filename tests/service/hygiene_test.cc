@@ -69,6 +69,17 @@ TEST(WorkCaps, ImpossibleEnvironmentsAndHugeTotalsAreRefusedAtSubmission) {
   ASSERT_TRUE(wide);
   EXPECT_EQ(wide->status, 422) << wide->body;
   EXPECT_EQ(Json(wide)["error"].value("field", ""), "dqn.steps");
+  // Each ladder level is a ranking of its own: the total counts them all.
+  json ladder = RankJob({{"max_steps", 1000}}, 100, 2, 1000);
+  auto one_level = c.Post("/v1/jobs", ladder.dump(), "application/json");
+  ASSERT_TRUE(one_level);
+  EXPECT_EQ(one_level->status, 202) << one_level->body;
+  c.Post(("/v1/jobs/" + Json(one_level).value("id", "") + "/cancel").c_str(), "", "application/json");
+  ladder["ladder"] = {{"axis", "iterations"}, {"levels", {1000, 2000, 3000, 4000, 5000, 6000, 7000, 8000}}};
+  auto levels = c.Post("/v1/jobs", ladder.dump(), "application/json");
+  ASSERT_TRUE(levels);
+  EXPECT_EQ(levels->status, 422) << levels->body;
+  EXPECT_NE(Json(levels)["error"].value("message", "").find("ladder.levels"), std::string::npos) << levels->body;
   // A small job passes.
   auto small = c.Post("/v1/jobs", RankJob(json::object()).dump(), "application/json");
   ASSERT_TRUE(small);
