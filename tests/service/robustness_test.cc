@@ -107,14 +107,14 @@ TEST(Robustness, PoisonJobFailsAfterMaxAttemptsOthersRunAndRestartIsClean) {
   EXPECT_NE(metrics->body.find("ra_worker_crashes_total 0"), std::string::npos);
 }
 
-// A real rank job of a second or two: long enough to be killed in the middle.
+// A real rank job of about 0.4 s (a few seconds under sanitizers): long enough to be
+// killed in the middle (the kill follows the claim within ~20 ms).
 json RankJob(int tag) {
-  const bool small = testing::Sanitized();
   return {{"kind", "rank"},
           {"rewards", {{{"name", "r5"}, {"source", "off_track ? -1 : 1"}}, {{"name", "keep"}, {"source", "1 - abs(d)"}}}},
-          {"tracks", {{"seed", tag}, {"count", small ? 2 : 6}}},
-          {"mcts", {{"iterations", small ? 10 : 60}, {"depth", 20}}},
-          {"env", {{"max_steps", small ? 100 : 300}}},
+          {"tracks", {{"seed", tag}, {"count", 6}}},
+          {"mcts", {{"iterations", 60}, {"depth", 20}}},
+          {"env", {{"max_steps", 300}}},
           {"references", false},
           {"force", true}};
 }
