@@ -2,11 +2,20 @@
 
 #include <spdlog/spdlog.h>
 
+#include "service/fault_kind.h"
 #include "service/handlers.h"
+#include "service/worker_pool.h"
+#include "service/worker_supervisor.h"
 
 namespace ra::service {
 
 Result<std::unique_ptr<Service>> Service::Create(ServiceConfig config) {
+  if (config.token.empty() && !IsLoopbackHost(config.http.host)) {
+    return MakeError(ErrorKind::kInvalidArgument, "token_required",
+                     "refusing to listen on " + config.http.host +
+                         " without a token: anyone who can reach it could submit and cancel jobs; "
+                         "pass --token (or env RA_TOKEN), or bind 127.0.0.1");
+  }
   std::unique_ptr<Service> s(new Service(std::move(config)));
   auto lock = ServerLock::Acquire(s->config_.db_path);
   if (!lock) return std::unexpected(lock.error());
@@ -15,19 +24,25 @@ Result<std::unique_ptr<Service>> Service::Create(ServiceConfig config) {
   if (!store) return std::unexpected(store.error());
   s->store_ = std::move(*store);
   // Jobs left running by a crash: run them again (results are deterministic).
-  auto recovered = s->store_->RecoverAbandoned();
+  auto recovered = s->store_->RecoverAbandoned(s->config_.process.max_attempts);
   if (!recovered) return std::unexpected(recovered.error());
   if (*recovered > 0) spdlog::warn("event=recovered requeued={} reason=\"left running by a previous process\"", *recovered);
 
   RegisterBuiltinKinds(s->kinds_);
   for (const auto& k : s->config_.extra_kinds) s->kinds_.Add(k);
-  s->workers_ = std::make_unique<WorkerPool>(s->config_, *s->store_, s->kinds_, s->metrics_, s->events_);
+  if (s->config_.process.fault_injection) RegisterFaultKind(s->kinds_);
+  if (s->config_.isolation == Isolation::kProcess) {
+    s->workers_ = std::make_unique<WorkerSupervisor>(s->config_, *s->store_, s->metrics_, s->events_);
+  } else {
+    s->workers_ = std::make_unique<WorkerPool>(s->config_, *s->store_, s->kinds_, s->metrics_, s->events_);
+  }
   s->webhooks_ = std::make_unique<WebhookDispatcher>(s->config_.webhooks, *s->store_, s->events_);
   s->context_.reset(new ServiceContext{s->config_, *s->store_, s->metrics_, s->kinds_, *s->workers_, s->events_,
                                        s->shutting_down_});
   RegisterAllRoutes(s->router_, *s->context_);
   s->pipeline_ = std::make_unique<RequestPipeline>(s->router_, s->metrics_, s->config_.token,
-                                                   s->config_.http.max_body_bytes);
+                                                   s->config_.http.max_body_bytes,
+                                                   OriginPolicy(s->config_.http.host, s->bound_port_));
   RequestPipeline* pipeline = s->pipeline_.get();
   s->http_ = std::make_unique<HttpServer>(s->config_.http, [pipeline](HttpRequest& r) { return pipeline->Handle(r); });
   return s;
@@ -39,6 +54,7 @@ Result<int> Service::Start() {
   auto port = http_->Bind();
   if (!port) return port;
   port_ = *port;
+  bound_port_->store(port_);
   workers_->Start();
   webhooks_->Start();
   serve_thread_ = std::thread([this] { http_->Serve(); });
@@ -46,8 +62,8 @@ Result<int> Service::Start() {
   if (!http_->WaitUntilServing(10.0)) {
     return MakeError(ErrorKind::kIo, "serve_failed", "the HTTP server did not start accepting within 10 s");
   }
-  spdlog::info("event=listening host={} port={} workers={} db=\"{}\" auth={}", config_.http.host, port_,
-               config_.workers, config_.db_path, config_.token.empty() ? "off" : "on");
+  spdlog::info("event=listening host={} port={} workers={} isolation={} db=\"{}\" auth={}", config_.http.host, port_,
+               config_.workers, config_.isolation == Isolation::kProcess ? "process" : "thread", config_.db_path, config_.token.empty() ? "off" : "on");
   return port_;
 }
 

@@ -21,8 +21,8 @@
 #include "service/service_config.h"
 #include "service/service_context.h"
 #include "service/store/store.h"
+#include "service/job_executor.h"
 #include "service/webhook_dispatcher.h"
-#include "service/worker_pool.h"
 
 namespace ra::service {
 
@@ -52,7 +52,7 @@ class Service {
   JobKindRegistry kinds_;
   JobEvents events_;
   std::atomic<bool> shutting_down_{false};
-  std::unique_ptr<WorkerPool> workers_;
+  std::unique_ptr<JobExecutor> workers_;
   std::unique_ptr<WebhookDispatcher> webhooks_;
   std::unique_ptr<ServiceContext> context_;
   Router router_;
@@ -60,6 +60,7 @@ class Service {
   std::unique_ptr<HttpServer> http_;
   std::thread serve_thread_;
   int port_ = 0;
+  std::shared_ptr<std::atomic<int>> bound_port_ = std::make_shared<std::atomic<int>>(0);  // for the Host check
   bool started_ = false;
   bool stopped_ = false;
 };

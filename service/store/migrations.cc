@@ -8,7 +8,7 @@
 namespace ra::service {
 namespace {
 
-constexpr std::array<Migration, 3> kMigrations = {{
+constexpr std::array<Migration, 4> kMigrations = {{
     {1, "rewards, jobs, job_rewards, artifacts",
      R"sql(
 CREATE TABLE rewards (
@@ -85,6 +85,14 @@ CREATE TABLE webhooks (
 );
 CREATE INDEX webhooks_pending ON webhooks (state, next_attempt_ms);
 CREATE INDEX webhooks_job ON webhooks (job_id);
+)sql"},
+    {4, "leases, crash counts and the last attempt's cause on jobs",
+     R"sql(
+ALTER TABLE jobs ADD COLUMN lease_owner TEXT;
+ALTER TABLE jobs ADD COLUMN lease_expires_ms INTEGER;
+ALTER TABLE jobs ADD COLUMN crashes INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE jobs ADD COLUMN last_error TEXT;
+CREATE INDEX jobs_lease ON jobs (state, lease_expires_ms);
 )sql"},
 }};
 
