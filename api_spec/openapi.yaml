@@ -208,7 +208,7 @@ components:
         from_job: {type: string, description: "train only: a succeeded rank job; its winner is trained."}
         env: {type: object, description: Environment config (docs/environment.md); every field optional.}
         mcts: {type: object, description: "rank/tune: iterations, c, depth, gamma, seed, normalize, budget, sim_steps."}
-        dqn: {type: object, description: "train: DQN config (docs/dqn.md), e.g. steps, lr, hidden, seed."}
+        dqn: {type: object, description: "train: DQN config (docs/dqn.md), e.g. steps, lr, hidden, seed, observe_steering, frame_stack (1-8)."}
         mpc: {type: object, description: "mpc: mode, horizon, objective, weights, solver options (docs/references.md)."}
         tune: {type: object, description: "tune: budget, algorithm (bobyqa | direct-l)."}
         tracks:
@@ -350,7 +350,7 @@ components:
       type: object
       required: [obs]
       properties:
-        obs: {type: array, items: {type: number}, minItems: 10, maxItems: 11, description: "[|d|, psi, psi*1 … psi*8], then the steering angle delta for a model trained with observe_steering (11 numbers)"}
+        obs: {type: array, items: {type: number}, minItems: 10, maxItems: 88, description: "The model's whole input: frame_stack frames (1-8, docs/dqn.md), oldest first, each [|d|, psi, psi*1 … psi*8], then the steering angle delta for a model trained with observe_steering. A one-frame model takes 10 (11) numbers, a frame_stack 4 model 40 (44); the service keeps no history between calls."}
     ActResult:
       type: object
       required: [q, action, model_id]

@@ -1,5 +1,6 @@
 // `rewardaudit act MODEL --obs v1,...,v10`: the Q-values and greedy action of a saved DQN
-// model for one observation [|d|, psi, psi*_1 .. psi*_8] (paper Eq. 1).
+// model for one observation [|d|, psi, psi*_1 .. psi*_8] (paper Eq. 1) — or, for a model
+// trained with frame_stack K, for the K frames that make up its input (oldest first).
 #include <charconv>
 #include <cstdio>
 #include <memory>
@@ -76,7 +77,7 @@ CommandRegistrar reg("act", [](CLI::App& app, CliContext& ctx) {
   auto a = std::make_shared<ActArgs>();
   CLI::App* sub = app.add_subcommand("act", "Q-values and action of a trained DQN model for one observation");
   sub->add_option("model", a->model, "Model file written by `train --out`")->required();
-  sub->add_option("--obs", a->obs, "The model's inputs, comma-separated: |d|,psi,psi*1..psi*8 (then delta for an observe_steering model)")->required();
+  sub->add_option("--obs", a->obs, "The model's inputs, comma-separated: |d|,psi,psi*1..psi*8 (then delta for an observe_steering model); a frame_stack K model takes K such frames, oldest first")->required();
   sub->add_flag("--json", a->json, "Machine-readable output");
   sub->callback([a, &ctx] { ctx.exit_code = RunAct(*a); });
 });

@@ -1,9 +1,12 @@
 // `rewardaudit train FILE`: train a DQN agent with a reward spec (SPEC §5), evaluate its
 // greedy policy on the audit's evaluation tracks, optionally save the model and curve.
+// `--eval-at S1,S2,...` also evaluates the greedy policy on the same tracks after those
+// training steps: the learning curve on the audit's tracks, not on the training episodes.
 #include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -27,6 +30,8 @@ struct TrainArgs {
   std::optional<std::int64_t> steps;
   std::optional<std::uint64_t> seed;
   bool double_dqn = false;
+  std::optional<int> frame_stack;
+  std::vector<std::int64_t> eval_at;
   EnvOptions env;
   int eval_tracks = 100;
   std::uint64_t eval_seed = 0;
@@ -59,6 +64,7 @@ Result<dqn::DqnConfig> ResolveConfig(const TrainArgs& a) {
   if (a.steps) config.steps = *a.steps;
   if (a.seed) config.seed = *a.seed;
   if (a.double_dqn) config.double_dqn = true;
+  if (a.frame_stack) config.frame_stack = *a.frame_stack;
   if (auto v = config.Validate(); !v) return std::unexpected(v.error());
   return config;
 }
@@ -77,6 +83,7 @@ nlohmann::json TrainingJson(const dqn::TrainResult& t) {
           {"updates", t.updates},
           {"episodes", t.episodes},
           {"wall_s", t.wall_s},
+          {"eval_wall_s", t.eval_wall_s},
           {"steps_per_s", t.steps_per_s},
           {"last_episodes_mean_steps", steps / n},
           {"last_episodes_mean_return", ret / n}};
@@ -105,21 +112,25 @@ int RunTrain(const TrainArgs& a) {
   auto spec = LoadSpec(a.file);  // prints FILE:LINE:COL: error: ... itself
   if (!spec) return kExitFailure;
 
+  dqn::CurveEvaluation evaluations{.at_steps = a.eval_at, .plan = plan, .name = spec->name};
   dqn::TrainResult trained;
   {
     ProgressBar bar("training");
     RunControl control;
     control.on_progress = bar.Callback();
-    auto r = dqn::Train(spec->reward, *config, control);
+    auto r = dqn::Train(spec->reward, *config, control, evaluations);
     if (!r) {
       std::fprintf(stderr, "error: %s\n", r.error().message.c_str());
-      return kExitFailure;
+      return r.error().field == "eval_at" ? kExitUsage : kExitFailure;
     }
     trained = std::move(*r);
   }
   auto net = std::make_shared<const dqn::Mlp>(trained.network);
   sim::PolicyStats stats;
-  {
+  const auto& evals = trained.curve.evaluations;
+  if (!evals.empty() && evals.back().step == trained.env_steps) {
+    stats = evals.back().stats;  // the last curve point is the final network on the same plan
+  } else {
     ProgressBar bar("evaluating");
     RunControl control;
     control.on_progress = bar.Callback();
@@ -159,6 +170,7 @@ int RunTrain(const TrainArgs& a) {
                                              {"tracks", plan.tracks},
                                              {"env", sim::ToJson(plan.env)}}}};
     if (!a.out.empty()) j["model"] = a.out;
+    if (!evals.empty()) j["evaluations"] = dqn::ToJson(trained.curve)["evaluations"];
     std::printf("%s\n", j.dump(2).c_str());
   } else {
     std::printf("%s", fmt::format("trained {} for {} steps ({} episodes, {} updates) in {:.1f} s: {:.0f} steps/s\n",
@@ -173,6 +185,14 @@ int RunTrain(const TrainArgs& a) {
                                   stats.ci95.lo, stats.ci95.hi, stats.median_steps,
                                   100 * stats.success_rate, stats.mean_abs_d, stats.mean_abs_psi,
                                   stats.mean_return).c_str());
+    if (!evals.empty()) {
+      std::printf("learning curve (greedy, same tracks):\n%10s %10s %8s %10s\n", "step", "mean steps",
+                  "success", "mean |d|");
+      for (const dqn::EvaluationRow& e : evals) {
+        std::printf("%s", fmt::format("{:>10} {:>10.1f} {:>7.0f}% {:>10.4f}\n", e.step, e.stats.mean_steps,
+                                      100 * e.stats.success_rate, e.stats.mean_abs_d).c_str());
+      }
+    }
     if (!a.out.empty()) std::printf("model written to %s\n", a.out.c_str());
   }
   return kExitOk;
@@ -186,6 +206,9 @@ CommandRegistrar reg("train", [](CLI::App& app, CliContext& ctx) {
   sub->add_option("--steps", a->steps, "Training steps (default 200000)");
   sub->add_option("--seed", a->seed, "Training seed (default 0)");
   sub->add_flag("--double-dqn", a->double_dqn, "Use the double-DQN target");
+  sub->add_option("--frame-stack", a->frame_stack, "Feed the last K observations, oldest first (1-8; default 1)");
+  sub->add_option("--eval-at", a->eval_at, "Also evaluate greedily after these training steps, comma-separated")
+      ->delimiter(',');
   a->env.Add(*sub);
   sub->add_option("--eval-tracks", a->eval_tracks, "Evaluation tracks N (seeds s0..s0+N-1)");
   sub->add_option("--eval-seed", a->eval_seed, "First evaluation track seed s0");

@@ -4,12 +4,15 @@
 // yet every action changes δ by ±0.1 rad and δ then persists, so from one observation a
 // memoryless network cannot tell whether the car is turning: the task it faces is partially
 // observable (two states with equal observations need opposite actions). MCTS plans on the
-// full simulator state and has no such handicap. `DqnConfig::observe_steering` appends δ
-// (rad) as an 11th input — the steering angle every real vehicle measures — and the network's
-// input size says which of the two an agent was trained with.
+// full simulator state and has no such handicap. Two remedies, each a config field:
+// `DqnConfig::observe_steering` appends δ (rad) as an 11th number to each frame — the
+// steering angle every real vehicle measures — and `DqnConfig::frame_stack` feeds the last
+// k frames (frame_stack.h), from which δ can be inferred. The network's input size says
+// which input an agent was trained with (ShapeOfInputSize).
 #pragma once
 
 #include <array>
+#include <optional>
 #include <span>
 
 #include "sim/lane_env.h"
@@ -17,12 +20,40 @@
 namespace ra::dqn {
 
 inline constexpr int kSteeringInputSize = sim::kObsSize + 1;
+// Cap of DqnConfig::frame_stack. Below 11 it also keeps k·10 and j·11 distinct for all
+// k, j ≤ the cap, so an input size names its shape unambiguously.
+inline constexpr int kMaxFrameStack = 8;
+static_assert(kMaxFrameStack < kSteeringInputSize);
+inline constexpr int kMaxAgentInputSize = kMaxFrameStack * kSteeringInputSize;
 
+// Floats of one frame: the 10 observations, then δ when observed.
 inline constexpr int AgentInputSize(bool observe_steering) {
   return observe_steering ? kSteeringInputSize : sim::kObsSize;
 }
 
-// Room for either input; the first AgentInputSize() entries are used.
+// The network's input: frame_stack frames of AgentInputSize(observe_steering) floats.
+struct AgentInputShape {
+  int frame_stack = 1;
+  bool observe_steering = false;
+
+  constexpr int FrameSize() const { return AgentInputSize(observe_steering); }
+  constexpr int Size() const { return frame_stack * FrameSize(); }
+  constexpr bool Valid() const { return frame_stack >= 1 && frame_stack <= kMaxFrameStack; }
+  friend constexpr bool operator==(const AgentInputShape&, const AgentInputShape&) = default;
+};
+
+// The shape whose Size() is `input_size`, or nothing if no valid shape has it.
+inline constexpr std::optional<AgentInputShape> ShapeOfInputSize(int input_size) {
+  for (bool steer : {false, true}) {
+    const int frame = AgentInputSize(steer);
+    if (input_size % frame == 0 && input_size / frame >= 1 && input_size / frame <= kMaxFrameStack) {
+      return AgentInputShape{input_size / frame, steer};
+    }
+  }
+  return std::nullopt;
+}
+
+// One frame; room for either size, the first AgentInputSize() entries are used.
 using AgentInput = std::array<float, kSteeringInputSize>;
 
 inline std::span<const float> FillAgentInput(const sim::Observation& obs, double delta,

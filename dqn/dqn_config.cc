@@ -37,8 +37,8 @@ Status IntInRange(std::string_view name, std::int64_t v, std::int64_t lo, std::i
                                  "], got " + std::to_string(v));
 }
 
-constexpr std::array<std::string_view, 23> kKeys = {
-    "hidden",          "observe_steering", "lr",       "adam_beta1",     "adam_beta2",
+constexpr std::array<std::string_view, 24> kKeys = {
+    "hidden",          "observe_steering", "frame_stack", "lr",       "adam_beta1",     "adam_beta2",
     "adam_eps",        "huber_delta", "max_grad_norm",  "gamma",
     "double_dqn",      "replay_capacity", "batch_size", "learning_starts",
     "train_every",     "target_update_every", "tau",    "epsilon_start",
@@ -49,7 +49,7 @@ constexpr std::array<std::string_view, 23> kKeys = {
 
 std::vector<int> DqnConfig::LayerSizes() const {
   std::vector<int> sizes;
-  sizes.push_back(AgentInputSize(observe_steering));
+  sizes.push_back(InputShape().Size());
   sizes.insert(sizes.end(), hidden.begin(), hidden.end());
   sizes.push_back(sim::kNumActions);
   return sizes;
@@ -76,7 +76,16 @@ Status DqnConfig::Validate() const {
   check(InRange("huber_delta", huber_delta, 0, 1e6, true));
   check(InRange("max_grad_norm", max_grad_norm, 0, 1e9, false));
   check(InRange("gamma", gamma, 0, 0.9999, false));
+  check(IntInRange("frame_stack", frame_stack, 1, kMaxFrameStack));
   check(IntInRange("replay_capacity", replay_capacity, 1, kMaxReplay));
+  // Each stored transition holds two stacks, so memory grows with k: the cap is on
+  // transitions × frames, which keeps the worst case of a single-frame config.
+  if (s && static_cast<std::int64_t>(replay_capacity) * frame_stack > kMaxReplay) {
+    s = FieldError(F("replay_capacity"), "times frame_stack must be at most " +
+                                             std::to_string(kMaxReplay) + ", got " +
+                                             std::to_string(replay_capacity) + " × " +
+                                             std::to_string(frame_stack));
+  }
   check(IntInRange("batch_size", batch_size, 1, kMaxBatch));
   check(IntInRange("learning_starts", learning_starts, 0, kMaxSteps));
   check(IntInRange("train_every", train_every, 1, 1000000));
@@ -103,6 +112,7 @@ nlohmann::json ToJson(const DqnConfig& c) {
           {"gamma", c.gamma},
           {"double_dqn", c.double_dqn},
           {"observe_steering", c.observe_steering},
+          {"frame_stack", c.frame_stack},
           {"replay_capacity", c.replay_capacity},
           {"batch_size", c.batch_size},
           {"learning_starts", c.learning_starts},
@@ -166,6 +176,7 @@ Result<DqnConfig> DqnConfigFromJson(const nlohmann::json& j, const DqnConfig& ba
   num("gamma", c.gamma);
   if (s) s = r.Bool("double_dqn", c.double_dqn);
   if (s) s = r.Bool("observe_steering", c.observe_steering);
+  integer("frame_stack", c.frame_stack);
   integer("replay_capacity", c.replay_capacity);
   integer("batch_size", c.batch_size);
   integer("learning_starts", c.learning_starts);

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.h"
+#include "dqn/agent_input.h"
 #include "sim/env_config.h"
 
 namespace ra::dqn {
@@ -15,18 +16,21 @@ namespace ra::dqn {
 // Caps a config may ask for; past them a request is refused rather than run for days or
 // allocate gigabytes.
 inline constexpr std::int64_t kMaxSteps = 5'000'000;   // training steps
-inline constexpr int kMaxReplay = 2'000'000;           // transitions (≈ 90 B each)
+inline constexpr int kMaxReplay = 2'000'000;           // transitions × frame_stack (≈ 90 B each)
 inline constexpr int kMaxBatch = 4096;                 // transitions per update
 inline constexpr int kMaxHiddenLayers = 8;
 inline constexpr int kMaxWidth = 1024;                 // units per hidden layer
 
 struct DqnConfig {
-  // Network: MLP input(10, or 11 with observe_steering) -> hidden... -> Q(3), ReLU between
-  // layers, linear output.
+  // Network: MLP input(frame_stack × (10, or 11 with observe_steering)) -> hidden... -> Q(3),
+  // ReLU between layers, linear output.
   std::vector<int> hidden = {64, 64};  // hidden layer widths, units
   // Append the steering angle δ to the paper's 10 observations (agent_input.h says why).
   // Off by default: SPEC §5's network is 10-64-64-3.
   bool observe_steering = false;
+  // Feed the last k frames, oldest first (frame_stack.h); 1 ≤ k ≤ kMaxFrameStack (8). The
+  // other remedy for the hidden δ, keeping the paper's per-frame state. 1 = one frame.
+  int frame_stack = 1;
   // Optimisation.
   double lr = 5e-4;                 // Adam learning rate
   double adam_beta1 = 0.9;          // Adam first-moment decay
@@ -56,7 +60,9 @@ struct DqnConfig {
   // Every field checked; errors name the field ("dqn.lr: must be in (0, 1]").
   Status Validate() const;
 
-  // Layer sizes of the network: {10 or 11, hidden..., 3}.
+  // What the network reads (agent_input.h).
+  AgentInputShape InputShape() const { return {frame_stack, observe_steering}; }
+  // Layer sizes of the network: {InputShape().Size(), hidden..., 3}.
   std::vector<int> LayerSizes() const;
 };
 

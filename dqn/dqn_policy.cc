@@ -11,8 +11,26 @@ namespace ra::dqn {
 namespace {
 
 bool IsAgentNetwork(const Mlp& net) {
-  return (net.InputSize() == sim::kObsSize || net.InputSize() == kSteeringInputSize) &&
-         net.OutputSize() == sim::kNumActions;
+  return ShapeOfInputSize(net.InputSize()).has_value() && net.OutputSize() == sim::kNumActions;
+}
+
+const Mlp& CheckedAgentNetwork(const std::shared_ptr<const Mlp>& net) {
+  RA_CHECK(net != nullptr && IsAgentNetwork(*net));
+  return *net;
+}
+
+AgentInputShape ShapeOf(const Mlp& net) {
+  const auto shape = ShapeOfInputSize(net.InputSize());
+  RA_CHECK(shape.has_value());
+  return *shape;
+}
+
+std::string DescribeInput(const AgentInputShape& shape) {
+  const std::string frame = shape.observe_steering ? "[|d|, psi, psi*1 ... psi*8, delta]"
+                                                   : "[|d|, psi, psi*1 ... psi*8]";
+  if (shape.frame_stack == 1) return std::to_string(shape.Size()) + " numbers " + frame;
+  return std::to_string(shape.Size()) + " numbers: " + std::to_string(shape.frame_stack) +
+         " frames " + frame + ", oldest first";
 }
 
 }  // namespace
@@ -31,13 +49,10 @@ Result<ActResult> Act(const Mlp& net, std::span<const double> input) {
   const auto want = static_cast<std::size_t>(net.InputSize());
   if (input.size() != want) {
     return MakeError(ErrorKind::kInvalidArgument, "bad_observation",
-                     want == sim::kObsSize
-                         ? "this model takes 10 numbers [|d|, psi, psi*1 ... psi*8], got " +
-                               std::to_string(input.size())
-                         : "this model takes 11 numbers [|d|, psi, psi*1 ... psi*8, delta], got " +
-                               std::to_string(input.size()));
+                     "this model takes " + DescribeInput(ShapeOf(net)) + ", got " +
+                         std::to_string(input.size()));
   }
-  AgentInput x{};
+  std::array<float, kMaxAgentInputSize> x{};
   for (std::size_t i = 0; i < want; ++i) {
     if (!std::isfinite(input[i])) {
       return MakeError(ErrorKind::kInvalidArgument, "bad_observation",
@@ -53,15 +68,28 @@ nlohmann::json ToJson(const ActResult& r) {
   return {{"q", std::vector<float>(r.q.begin(), r.q.end())}, {"action", r.action}};
 }
 
-DqnPolicy::DqnPolicy(std::shared_ptr<const Mlp> net) : net_(std::move(net)) {
-  RA_CHECK(net_ != nullptr && IsAgentNetwork(*net_));
-  observe_steering_ = net_->InputSize() == kSteeringInputSize;
+DqnPolicy::DqnPolicy(std::shared_ptr<const Mlp> net)
+    : net_(std::move(net)), shape_(ShapeOf(CheckedAgentNetwork(net_))), stack_(shape_) {
   ws_.Resize(*net_);
 }
 
+std::span<const float> DqnPolicy::Frame(const sim::LaneEnv& env) {
+  return FillAgentInput(env.Observe(), env.state().delta, shape_.observe_steering, frame_);
+}
+
+void DqnPolicy::BeginEpisode(const sim::LaneEnv& env) {
+  stack_.Reset(Frame(env));
+  fresh_ = true;
+  begun_ = true;
+}
+
 int DqnPolicy::Act(const sim::LaneEnv& env) {
-  const auto input = FillAgentInput(env.Observe(), env.state().delta, observe_steering_, input_);
-  return dqn::Act(*net_, input, ws_).action;
+  if (!begun_) {
+    BeginEpisode(env);  // used without BeginEpisode: the first call starts the history
+  }
+  if (!fresh_) stack_.Push(Frame(env));
+  fresh_ = false;
+  return dqn::Act(*net_, stack_.view(), ws_).action;
 }
 
 Result<sim::PolicyStats> Evaluate(std::shared_ptr<const Mlp> net, std::string name,
@@ -69,7 +97,7 @@ Result<sim::PolicyStats> Evaluate(std::shared_ptr<const Mlp> net, std::string na
                                   const sim::EvaluationPlan& plan, const RunControl& control) {
   if (!net || !IsAgentNetwork(*net)) {
     return MakeError(ErrorKind::kInvalidArgument, "bad_network",
-                     "the network must map 10 observations (11 with the steering angle) to 3 Q-values");
+                     "the network must map 1 to 8 frames of 10 observations (11 with the steering angle) to 3 Q-values");
   }
   if (plan.tracks < 1) return FieldError("tracks", "must be >= 1");
   if (!IsEvaluationSeedRange(plan.seed0, static_cast<std::uint64_t>(plan.tracks))) {

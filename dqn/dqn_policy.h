@@ -14,6 +14,7 @@
 #include "common/error.h"
 #include "common/run_control.h"
 #include "dqn/agent_input.h"
+#include "dqn/frame_stack.h"
 #include "dqn/mlp.h"
 #include "reward/reward_fn.h"
 #include "sim/evaluation.h"
@@ -31,22 +32,36 @@ struct ActResult {
 ActResult Act(const Mlp& net, std::span<const float> input, ActWorkspace& ws);
 
 // Validated entry point for untrusted input: exactly net.InputSize() finite numbers — the
-// 10 observations, then δ for a network trained with observe_steering.
+// network's whole input (agent_input.h): frame_stack frames, oldest first, each the 10
+// observations, then δ for a network trained with observe_steering. A frame-stacked model
+// is memoryless to the caller: it sends the k frames itself.
 Result<ActResult> Act(const Mlp& net, std::span<const double> input);
 
 nlohmann::json ToJson(const ActResult& result);
 
-// Greedy policy of a shared, immutable network; cheap to create per episode.
+// Greedy policy of a shared, immutable network; cheap to create per episode. For a
+// frame-stacked network it keeps the last k frames of the episode exactly as training
+// did: BeginEpisode (or the first Act) fills the stack with the current observation, every
+// later Act pushes the new one. So it must see every step of an episode, in order.
 class DqnPolicy : public sim::Policy {
  public:
   explicit DqnPolicy(std::shared_ptr<const Mlp> net);
+  void BeginEpisode(const sim::LaneEnv& env) override;
   int Act(const sim::LaneEnv& env) override;
 
+  // The input the last Act() fed the network (for tests).
+  std::span<const float> last_input() const { return stack_.view(); }
+
  private:
+  std::span<const float> Frame(const sim::LaneEnv& env);
+
   std::shared_ptr<const Mlp> net_;
-  bool observe_steering_;
+  AgentInputShape shape_;
   ActWorkspace ws_;
-  AgentInput input_{};
+  AgentInput frame_{};
+  FrameStack stack_;
+  bool fresh_ = false;  // the stack holds the episode's first observation, not yet acted on
+  bool begun_ = false;  // the stack holds frames of the current episode
 };
 
 // Greedy episodes on plan.seed0 … plan.seed0 + plan.tracks − 1, scored with `reward`

@@ -32,7 +32,29 @@ nlohmann::json ToJson(const LearningCurve& curve) {
                        {"grad_norm", u.grad_norm},
                        {"epsilon", u.epsilon}});
   }
-  return {{"episodes", std::move(episodes)}, {"updates", std::move(updates)}};
+  nlohmann::json j = {{"episodes", std::move(episodes)}, {"updates", std::move(updates)}};
+  if (!curve.evaluations.empty()) {
+    nlohmann::json evaluations = nlohmann::json::array();
+    for (const EvaluationRow& e : curve.evaluations) {
+      nlohmann::json row = sim::ToJson(e.stats);
+      row["step"] = e.step;
+      evaluations.push_back(std::move(row));
+    }
+    j["evaluations"] = std::move(evaluations);
+  }
+  return j;
+}
+
+std::string EvaluationsToCsv(const std::vector<EvaluationRow>& rows) {
+  std::string out =
+      "step,episodes,mean_steps,median_steps,ci95_lo,ci95_hi,success_rate,mean_abs_d,mean_abs_psi,mean_return\n";
+  for (const EvaluationRow& r : rows) {
+    const sim::PolicyStats& s = r.stats;
+    out += std::to_string(r.step) + "," + std::to_string(s.episodes) + "," + G(s.mean_steps) + "," +
+           G(s.median_steps) + "," + G(s.ci95.lo) + "," + G(s.ci95.hi) + "," + G(s.success_rate) + "," +
+           G(s.mean_abs_d) + "," + G(s.mean_abs_psi) + "," + G(s.mean_return) + "\n";
+  }
+  return out;
 }
 
 std::string ToCsv(const LearningCurve& curve) {

@@ -1,5 +1,6 @@
 // The learning curve of a training run (SPEC §5): one row per finished training episode,
-// and one row per `curve_every` updates with the averages of those updates.
+// one row per `curve_every` updates with the averages of those updates, and, when asked
+// (trainer.h, CurveEvaluation), greedy evaluations of the online network at chosen steps.
 #pragma once
 
 #include <cstdint>
@@ -7,6 +8,8 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "sim/evaluation.h"
 
 namespace ra::dqn {
 
@@ -28,17 +31,30 @@ struct UpdateRow {
   double epsilon = 0;        // exploration rate at `step`
 };
 
+// The greedy policy of the online network after `step` environment steps, evaluated on
+// the audit's tracks (the same code and metrics as a final evaluation).
+struct EvaluationRow {
+  std::int64_t step = 0;
+  sim::PolicyStats stats;
+};
+
 struct LearningCurve {
   std::vector<EpisodeRow> episodes;
   std::vector<UpdateRow> updates;
+  std::vector<EvaluationRow> evaluations;  // empty unless evaluations were asked for
 };
 
-// {"episodes":[{...}], "updates":[{...}]}
+// {"episodes":[{...}], "updates":[{...}]}, plus "evaluations":[{"step", PolicyStats...}]
+// when there are any.
 nlohmann::json ToJson(const LearningCurve& curve);
 
 // One CSV with a `kind` column ("episode" or "update") so both series share a file:
 // kind,step,seed,steps,off_track,return,updates,loss,mean_q,grad_norm,epsilon
 // (fields that do not apply to a row are empty), rows in step order.
+// The evaluations are not in it (EvaluationsToCsv).
 std::string ToCsv(const LearningCurve& curve);
+
+// step,episodes,mean_steps,median_steps,ci95_lo,ci95_hi,success_rate,mean_abs_d,mean_abs_psi,mean_return
+std::string EvaluationsToCsv(const std::vector<EvaluationRow>& rows);
 
 }  // namespace ra::dqn

@@ -7,7 +7,9 @@
 
 #include "common/rng.h"
 #include "dqn/agent_input.h"
+#include "dqn/dqn_policy.h"
 #include "dqn/epsilon_schedule.h"
+#include "dqn/frame_stack.h"
 #include "dqn/learner.h"
 #include "dqn/replay_buffer.h"
 #include "dqn/seeds.h"
@@ -30,19 +32,42 @@ struct UpdateWindow {
 
 constexpr std::int64_t kProgressEvery = 1000;  // steps between progress/cancel checks
 
+Status ValidateEvaluations(const CurveEvaluation& e, std::int64_t steps) {
+  if (e.at_steps.empty()) return {};
+  if (static_cast<int>(e.at_steps.size()) > kMaxCurveEvaluations) {
+    return FieldError("eval_at", "at most " + std::to_string(kMaxCurveEvaluations) +
+                                     " evaluation points, got " + std::to_string(e.at_steps.size()));
+  }
+  for (std::size_t i = 0; i < e.at_steps.size(); ++i) {
+    const std::int64_t at = e.at_steps[i];
+    if (at < 1 || at > steps) {
+      return FieldError("eval_at", "steps must be in [1, " + std::to_string(steps) + "], got " +
+                                       std::to_string(at));
+    }
+    if (i > 0 && at <= e.at_steps[i - 1]) return FieldError("eval_at", "steps must be strictly increasing");
+  }
+  if (e.plan.tracks < 1) return FieldError("tracks", "must be >= 1");
+  if (!IsEvaluationSeedRange(e.plan.seed0, static_cast<std::uint64_t>(e.plan.tracks))) {
+    return FieldError("seed0", "evaluation seeds must lie below 2^63 (training tracks use the top bit)");
+  }
+  return e.plan.env.Validate();
+}
+
 }  // namespace
 
 Result<TrainResult> Train(std::shared_ptr<const reward::RewardFn> reward, const DqnConfig& config,
-                          const RunControl& control) {
+                          const RunControl& control, const CurveEvaluation& evaluations) {
   if (auto v = config.Validate(); !v) return std::unexpected(v.error());
   if (!reward) return MakeError(ErrorKind::kInvalidArgument, "no_reward", "training needs a reward");
+  if (auto v = ValidateEvaluations(evaluations, config.steps); !v) return std::unexpected(v.error());
   const auto start_time = std::chrono::steady_clock::now();
 
   Rng init_rng(StreamSeed(config.seed, kInitStream));
   Rng explore_rng(StreamSeed(config.seed, kExploreStream));
   Rng replay_rng(StreamSeed(config.seed, kReplayStream));
   Learner learner(config, init_rng);
-  const int input_size = AgentInputSize(config.observe_steering);
+  const AgentInputShape shape = config.InputShape();
+  const int input_size = shape.Size();
   ReplayBuffer replay(config.replay_capacity, input_size);
   ReplayBatch batch;
   batch.Resize(input_size, config.batch_size);
@@ -55,13 +80,17 @@ Result<TrainResult> Train(std::shared_ptr<const reward::RewardFn> reward, const 
   result.curve.episodes.reserve(static_cast<std::size_t>(std::min<std::int64_t>(config.steps / 20 + 16, 1 << 20)));
   std::uint64_t episode = 0;
   sim::LaneEnv env = sim::LaneEnv::ForSeed(TrainingTrackSeed(config.seed, episode), config.env, reward);
-  AgentInput obs_buf, next_buf;
-  auto input = [&](const sim::Observation& o, AgentInput& buf) {
-    return FillAgentInput(o, env.state().delta, config.observe_steering, buf);
+  AgentInput frame_buf;
+  auto frame = [&](const sim::Observation& o) {
+    return FillAgentInput(o, env.state().delta, config.observe_steering, frame_buf);
   };
-  std::span<const float> obs = input(env.Reset(), obs_buf);
+  // The agent input before and after the step (with k = 1: the two observations).
+  FrameStack obs(shape), next_obs(shape);
+  obs.Reset(frame(env.Reset()));
   double episode_return = 0;
   UpdateWindow window;
+  std::size_t next_eval = 0;
+  double eval_wall = 0;
 
   for (std::int64_t step = 0; step < config.steps; ++step) {
     const double eps = epsilon(step);
@@ -71,7 +100,7 @@ Result<TrainResult> Train(std::shared_ptr<const reward::RewardFn> reward, const 
     if (explore_rng.Uniform() < eps) {
       action = static_cast<int>(explore_rng.Below(sim::kNumActions));
     } else {
-      action = learner.Greedy(obs);
+      action = learner.Greedy(obs.view());
     }
 
     // step
@@ -82,10 +111,11 @@ Result<TrainResult> Train(std::shared_ptr<const reward::RewardFn> reward, const 
                            std::to_string(out.vars[reward::Var::kT]) + " of training track " +
                            std::to_string(env.track().seed()));
     }
-    const std::span<const float> next_obs = input(out.obs, next_buf);
+    next_obs = obs;
+    next_obs.Push(frame(out.obs));
 
     // store: only leaving the lane is terminal; truncation bootstraps from next_obs.
-    replay.Add(obs, action, static_cast<float>(out.reward), next_obs, out.terminated);
+    replay.Add(obs.view(), action, static_cast<float>(out.reward), next_obs.view(), out.terminated);
     episode_return += out.reward;
     if (out.terminated || out.truncated) {
       const sim::EnvState& s = env.state();
@@ -97,9 +127,9 @@ Result<TrainResult> Train(std::shared_ptr<const reward::RewardFn> reward, const 
                                        .epsilon = eps});
       ++episode;
       episode_return = 0;
-      obs = input(env.Reset(TrainingTrackSeed(config.seed, episode)), obs_buf);
+      obs.Reset(frame(env.Reset(TrainingTrackSeed(config.seed, episode))));
     } else {
-      obs_buf = next_buf;  // `obs` views obs_buf
+      obs = next_obs;
     }
 
     // learn
@@ -120,6 +150,19 @@ Result<TrainResult> Train(std::shared_ptr<const reward::RewardFn> reward, const 
     // sync
     if ((step + 1) % config.target_update_every == 0) learner.Sync();
 
+    // curve evaluation: greedy episodes of the network as it is now; training state untouched.
+    if (next_eval < evaluations.at_steps.size() && evaluations.at_steps[next_eval] == step + 1) {
+      const auto eval_start = std::chrono::steady_clock::now();
+      RunControl eval_control;
+      eval_control.cancel = control.cancel;
+      auto row = Evaluate(std::make_shared<const Mlp>(learner.online()), evaluations.name, reward,
+                          evaluations.plan, eval_control);
+      if (!row) return std::unexpected(row.error());
+      result.curve.evaluations.push_back({.step = step + 1, .stats = std::move(*row)});
+      ++next_eval;
+      eval_wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - eval_start).count();
+    }
+
     if ((step + 1) % kProgressEvery == 0) {
       if (control.Cancelled()) return MakeError(ErrorKind::kCancelled, "cancelled", "training cancelled");
       control.Progress(static_cast<double>(step + 1) / static_cast<double>(config.steps));
@@ -131,7 +174,9 @@ Result<TrainResult> Train(std::shared_ptr<const reward::RewardFn> reward, const 
   result.env_steps = config.steps;
   result.updates = learner.updates();
   result.episodes = static_cast<int>(episode);
-  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  result.eval_wall_s = eval_wall;
+  result.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count() - eval_wall;
   result.steps_per_s = result.wall_s > 0 ? static_cast<double>(config.steps) / result.wall_s : 0;
   return result;
 }

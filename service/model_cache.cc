@@ -57,11 +57,11 @@ Result<std::shared_ptr<const ModelCache::Entry>> ModelCache::Load(std::string_vi
 }
 
 Result<nlohmann::json> ModelCache::Act(std::string_view id, const nlohmann::json& body) {
-  if (!body.is_object()) return FieldError("(body)", "must be a JSON object {obs:[10 numbers, or 11 for a model trained with observe_steering]}");
+  if (!body.is_object()) return FieldError("(body)", "must be a JSON object {obs:[the model's input numbers: frame_stack frames of 10, or 11 with observe_steering]}");
   for (const auto& [key, _] : body.items()) {
     if (key != "obs") return FieldError(key, "unknown key");
   }
-  if (!body.contains("obs") || !body["obs"].is_array()) return FieldError("obs", "is required: an array of the model's 10 (or 11) input numbers");
+  if (!body.contains("obs") || !body["obs"].is_array()) return FieldError("obs", "is required: an array of the model's input numbers (10, 11 with observe_steering, times frame_stack)");
   std::vector<double> obs;
   // Observations are angles (rad) and offsets (m): |x| ≤ 1e6 is far beyond any state,
   // and keeps the network's float arithmetic finite (1e308 answered q: [null, null, null]).

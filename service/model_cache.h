@@ -22,7 +22,7 @@ class ModelCache {
   explicit ModelCache(Store& store);
   ~ModelCache();
 
-  // {obs:[10 or 11 numbers]} → {q:[3], action, model_id}.
+  // {obs:[the network's input: frame_stack × (10 or 11) numbers]} → {q:[3], action, model_id}.
   Result<nlohmann::json> Act(std::string_view id, const nlohmann::json& body);
 
  private:
