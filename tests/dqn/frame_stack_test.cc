@@ -216,7 +216,10 @@ TEST(FrameStack, CheckpointKeepsFourFramesAndOldFilesReadAsOne) {
   c.steps = 600;
   auto trained = Train(KeepLane(), c);
   ASSERT_TRUE(trained) << trained.error().message;
-  Checkpoint cp{.config = c, .network = trained->network, .reward_name = "keep_lane"};
+  Checkpoint cp;
+  cp.config = c;
+  cp.network = trained->network;
+  cp.reward_name = "keep_lane";
   auto loaded = ParseCheckpoint(SerializeCheckpoint(cp));
   ASSERT_TRUE(loaded) << loaded.error().message;
   EXPECT_EQ(loaded->config.frame_stack, 4);
@@ -230,7 +233,9 @@ TEST(FrameStack, CheckpointKeepsFourFramesAndOldFilesReadAsOne) {
   EXPECT_EQ(q_saved->q, q_loaded->q);
 
   // A version-1 file from before frame_stack: the same bytes without the key load as k = 1.
-  Checkpoint one{.config = Small(1), .network = Mlp(Small(1).LayerSizes())};
+  Checkpoint one;
+  one.config = Small(1);
+  one.network = Mlp(one.config.LayerSizes());
   std::string bytes = SerializeCheckpoint(one);
   std::uint32_t meta_len = 0;
   for (int i = 0; i < 4; ++i) meta_len |= std::uint32_t{static_cast<std::uint8_t>(bytes[12 + i])} << (8 * i);
