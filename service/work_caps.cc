@@ -119,7 +119,7 @@ Status CheckRankWork(const mcts::RankConfig& rank, int candidates, const JobLimi
 
 double DqnWork(const dqn::DqnConfig& d, int eval_tracks, int eval_max_steps) {
   double weights = 0;
-  int in = d.observe_steering ? 11 : 10;
+  int in = d.InputShape().Size();  // frame_stack × (10, or 11 with observe_steering)
   for (int h : d.hidden) {
     weights += static_cast<double>(in + 1) * h;
     in = h;
@@ -144,8 +144,9 @@ Status CheckDqnWork(const dqn::DqnConfig& d, int eval_tracks, int eval_max_steps
                                  "dqn.batch_size or dqn.hidden",
                                  work, d.steps, d.batch_size, layers, limits.max_train_work));
   }
-  // A transition: two observations of ≤ 11 floats, action, reward, flags (≈ 100 B).
-  const double replay = static_cast<double>(d.replay_capacity) * 100;
+  // A transition: two observations of ≤ 11 floats, action, reward, flags (≈ 100 B), per
+  // stacked frame.
+  const double replay = static_cast<double>(d.replay_capacity) * 100 * d.frame_stack;
   if (replay > static_cast<double>(limits.max_replay_bytes)) {
     return OverLimit("dqn.replay_capacity",
                      fmt::format("a replay buffer of {} transitions takes about {:.3g} bytes, over this server's cap "
