@@ -207,7 +207,8 @@ components:
               - {$ref: '#/components/schemas/RewardInput'}
         from_job: {type: string, description: "train only: a succeeded rank job; its winner is trained."}
         env: {type: object, description: Environment config (docs/environment.md); every field optional.}
-        mcts: {type: object, description: "rank/tune: iterations, c, depth, gamma, seed, normalize, budget, sim_steps."}
+        mcts: {$ref: '#/components/schemas/MctsConfig'}
+        ladder: {$ref: '#/components/schemas/LadderRequest'}
         dqn: {type: object, description: "train: DQN config (docs/dqn.md), e.g. steps, lr, hidden, seed."}
         mpc: {type: object, description: "mpc: mode, horizon, objective, weights, solver options (docs/references.md)."}
         tune: {type: object, description: "tune: budget, algorithm (bobyqa | direct-l)."}
@@ -250,7 +251,7 @@ components:
         attempts: {type: integer, description: Times a worker claimed it (2 after a crash and re-run).}
         cancel_requested: {type: boolean}
         config: {type: object, description: The normalised config (absent in listings).}
-        result: {type: [object, "null"], description: "rank: ranking, references, adaptive, config, wall_s, sim_steps; train: reward, training, evaluation, model; mpc: tracks; tune: best, trace, …; gate: verdict, reasons, rules, candidate, baseline, ranking, config (absent in listings)."}
+        result: {type: [object, "null"], description: "rank: a RankResult (ranking, failed, references, adaptive, config, wall_s, candidate_cpu_s, sim_steps, ladder); train: reward, training, evaluation, model; mpc: tracks; tune: best, trace, …; gate: verdict, reasons, rules, candidate, baseline, ranking, config (absent in listings)."}
         error: {type: [object, "null"], description: "{code, message, field?} of a failed or cancelled job (absent in listings)."}
         cached: {type: boolean, description: Present and true when answered from an identical succeeded job.}
         links: {type: object}
@@ -322,6 +323,126 @@ components:
               created_at: {type: string, format: date-time}
               updated_at: {type: string, format: date-time}
               delivered_at: {type: [string, "null"], format: date-time}
+    MctsConfig:
+      type: object
+      description: "rank/tune: the UCT planner (docs/mcts.md). Every field optional; unknown keys are refused."
+      properties:
+        iterations: {type: integer, minimum: 1, description: "K, search iterations per decision (default 200; cap 20000)."}
+        c: {type: number, description: "Exploration constant (default 0.7071)."}
+        depth: {type: integer, minimum: 1, description: "H, planning horizon from the decision, steps (default 30)."}
+        gamma: {type: number, description: "Discount (default 0.99)."}
+        seed: {type: integer, minimum: 0, description: "Rollout RNG seed, mixed with each track seed."}
+        normalize: {type: boolean, default: true, description: "Rescale backed-up returns by the tree's running min/max (false is the paper's setting)."}
+        reuse: {type: boolean, default: false, description: "Keep the played child's subtree for the next decision (default: a fresh tree per decision)."}
+        rollout: {type: string, enum: [random, hold, pure_pursuit, greedy], default: random, description: "The policy that plays out a leaf (random is the paper's)."}
+        budget: {type: string, enum: [iterations, sim_steps]}
+        sim_steps: {type: integer, description: "Simulator steps per decision when budget is sim_steps."}
+    LadderRequest:
+      type: object
+      required: [axis, levels]
+      description: |
+        rank: sweep one axis over levels; every level ranks on the same tracks. levels: 2..8
+        values, strictly increasing for speed (m/s, > 0) and iterations (integers, each under
+        the iterations cap), strictly decreasing for lane_half_width (m, > 0). Errors name
+        `ladder.axis` / `ladder.levels`.
+      properties:
+        axis: {type: string, enum: [speed, iterations, lane_half_width]}
+        levels: {type: array, minItems: 2, maxItems: 8, items: {type: number}}
+        early_stop: {type: boolean, default: true, description: "Skip harder levels for a candidate that clearly failed one (Wilson 95 % upper bound of its success rate < 0.5)."}
+    RankRow:
+      type: object
+      required: [name, mean_steps, ci95, median_steps, success_rate, mean_abs_d, episodes, sim_steps]
+      description: One candidate's (or reference policy's) evaluation over the job's tracks.
+      properties:
+        name: {type: string}
+        rank: {type: integer, description: "1-based place (ranking rows only)."}
+        mean_steps: {type: number, description: Mean steps before leaving the lane.}
+        ci95: {$ref: '#/components/schemas/Interval'}
+        median_steps: {type: number}
+        success_rate: {type: number, description: Share of tracks driven to max_steps.}
+        mean_abs_d: {type: number, description: "Mean |d|, m (the tie-break)."}
+        mean_abs_psi: {type: number}
+        mean_return: {type: [number, "null"]}
+        episodes: {type: integer}
+        sim_steps: {type: integer}
+        wall_s: {type: number}
+        separated_from_next: {type: boolean, description: The paired test on steps separates this row from the next.}
+        abs_d_separated_from_next: {type: boolean, description: "The |d| tie-break separates this row from the next (shown as 'NOT separated (|d| is)' when steps do not)."}
+        settled_early: {type: boolean}
+    FailedCandidate:
+      type: object
+      required: [name, error]
+      description: A candidate whose reward was not finite; it is left out of the ranking.
+      properties:
+        name: {type: string}
+        error:
+          type: object
+          required: [code, message, track_seed, step, decision_step, reward, vars]
+          properties:
+            code: {type: string, enum: [non_finite_reward]}
+            message: {type: string}
+            track_seed: {type: integer}
+            step: {type: integer, description: The simulated step whose reward was not finite.}
+            decision_step: {type: integer, description: The episode step the search started from.}
+            reward: {type: [number, string], description: "The value, or \"nan\", \"inf\", \"-inf\"."}
+            vars: {type: object, description: "The reward's variables at that step, name → number."}
+    LadderLevelRow:
+      oneOf:
+        - allOf:
+            - {$ref: '#/components/schemas/RankRow'}
+          type: object
+          required: [level]
+          properties:
+            level: {type: number}
+        - type: object
+          required: [level, skipped]
+          description: Not run after the candidate clearly failed an easier level.
+          properties:
+            level: {type: number}
+            skipped: {type: boolean, enum: [true]}
+    LadderResult:
+      type: object
+      required: [axis, levels, early_stop, candidates, order, separated_from_next, clearly_failed_bound, pass_success_rate, episodes_run, episodes_full_grid, sim_steps]
+      description: "The ladder's outcome; the result's usual fields are then the easiest level's ranking. Plot: ladder.svg."
+      properties:
+        axis: {type: string, enum: [speed, iterations, lane_half_width]}
+        levels: {type: array, items: {type: number}}
+        early_stop: {type: boolean}
+        candidates:
+          type: array
+          description: In ladder order, best first.
+          items:
+            type: object
+            required: [name, auc, auc_ci95, auc_is_upper_bound, hardest_passed, stopped_after, levels]
+            properties:
+              name: {type: string}
+              auc: {type: number, description: "Mean normalised steps over the levels (area under steps/max_steps vs level), in [0, 1]."}
+              auc_ci95: {$ref: '#/components/schemas/Interval'}
+              auc_is_upper_bound: {type: boolean, description: "Levels were skipped and carry the last measured steps forward."}
+              hardest_passed: {type: [number, "null"], description: "Hardest level with success rate ≥ pass_success_rate."}
+              stopped_after: {type: [number, "null"], description: The level it clearly failed (early stop).}
+              levels: {type: array, items: {$ref: '#/components/schemas/LadderLevelRow'}}
+        order: {type: array, items: {type: string}}
+        separated_from_next: {type: array, items: {type: boolean}, description: "The paired bootstrap CI of the area difference to the next excludes 0."}
+        clearly_failed_bound: {type: number}
+        pass_success_rate: {type: number}
+        episodes_run: {type: integer}
+        episodes_full_grid: {type: integer}
+        sim_steps: {type: integer}
+    RankResult:
+      type: object
+      required: [ranking, failed, references, adaptive, config, wall_s, candidate_cpu_s, sim_steps]
+      description: The result of a rank job (mcts::ToJson(RankReport)).
+      properties:
+        ranking: {type: array, items: {$ref: '#/components/schemas/RankRow'}}
+        failed: {type: array, items: {$ref: '#/components/schemas/FailedCandidate'}}
+        references: {type: array, items: {$ref: '#/components/schemas/RankRow'}}
+        adaptive: {type: object}
+        config: {type: object, description: The complete ranking config (with its ladder).}
+        wall_s: {type: number}
+        candidate_cpu_s: {type: number, description: CPU seconds of the candidates' episodes.}
+        sim_steps: {type: integer}
+        ladder: {$ref: '#/components/schemas/LadderResult'}
     JobList:
       type: object
       required: [jobs, next_page_token]
@@ -404,7 +525,7 @@ paths:
   /v1/jobs/{id}/plots/{name}.svg:
     parameters:
       - {$ref: '#/components/parameters/Id'}
-      - {name: name, in: path, required: true, description: "ranking, trajectories, tree (rank jobs); curve (train jobs); mpc (mpc jobs).", schema: {type: string}}
+      - {name: name, in: path, required: true, description: "ranking, trajectories, tree, ladder (rank jobs; ladder only with a ladder, else 404 no_ladder); curve (train jobs); mpc (mpc jobs).", schema: {type: string}}
       - {name: seed, in: query, required: false, description: "Track seed (trajectories, tree, mpc); must be one of the job's tracks.", schema: {type: integer}}
       - {name: step, in: query, required: false, description: "Decision step of the tree plot.", schema: {type: integer}}
       - {name: candidate, in: query, required: false, description: "Candidate whose tree is drawn (default: the winner).", schema: {type: string}}
@@ -593,7 +714,7 @@ paths:
         content:
           application/json:
             schema: {$ref: '#/components/schemas/JobRequest'}
-            example: {kind: rank, rewards: [rwd_5a1c0e4b9d2f3a71, {name: keep, source: "1 - abs(d)"}], tracks: {seed: 0, count: 5}, mcts: {iterations: 20}, env: {max_steps: 200}}
+            example: {kind: rank, rewards: [rwd_5a1c0e4b9d2f3a71, {name: keep, source: "1 - abs(d)"}], tracks: {seed: 0, count: 5}, mcts: {iterations: 20}, env: {max_steps: 200}, ladder: {axis: speed, levels: [10, 30, 50]}}
       responses:
         '202':
           description: Queued (Location names it).

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <system_error>
 
+#include "plots/ladder_svg.h"
 #include "plots/ranking_svg.h"
 #include "plots/tree_svg.h"
 
@@ -25,6 +26,11 @@ Status WriteRankSvgs(const std::string& dir, const nlohmann::json& report, const
   auto ranking = RankingSvg(report);
   if (!ranking) return std::unexpected(ranking.error());
   if (auto s = WriteSvgFile((base / "ranking.svg").string(), *ranking); !s) return s;
+  if (report.is_object() && report.contains("ladder")) {
+    auto ladder = LadderSvg(report);
+    if (!ladder) return std::unexpected(ladder.error());
+    if (auto s = WriteSvgFile((base / "ladder.svg").string(), *ladder); !s) return s;
+  }
   if (pictures.track != nullptr) {
     const std::string svg = TrajectoriesSvg(*pictures.track, pictures.trajectories);
     if (auto s = WriteSvgFile((base / "trajectories.svg").string(), svg); !s) return s;

@@ -24,8 +24,9 @@ struct RankPictures {
   std::string tree_caption;  // "candidate · seed S" (user text)
 };
 
-// Creates `dir` if needed and writes ranking.svg (from mcts::ToJson(RankReport)) and,
-// when given, trajectories.svg and tree.svg. Stops at the first failure.
+// Creates `dir` if needed and writes ranking.svg (from mcts::ToJson(RankReport)),
+// ladder.svg when the report has a "ladder", and, when given, trajectories.svg and
+// tree.svg. Stops at the first failure.
 Status WriteRankSvgs(const std::string& dir, const nlohmann::json& report, const RankPictures& pictures = {});
 
 }  // namespace ra::plots

@@ -13,6 +13,7 @@
 
 #include "plots/curve_svg.h"
 #include "plots/json_access.h"
+#include "plots/ladder_svg.h"
 #include "plots/mpc_svg.h"
 #include "plots/ranking_svg.h"
 #include "plots/trajectories_svg.h"
@@ -211,6 +212,15 @@ Result<std::string> TreePlot(PlotState& st, const JobData& job, const HttpReques
   return plots::TreeSvg(*tree, candidate + " · seed " + std::to_string(*seed));
 }
 
+// A rank job has a ladder plot only when it was submitted with a "ladder".
+Result<std::string> LadderPlot(const JobData& job) {
+  if (!job.result.is_object() || !job.result.contains("ladder")) {
+    return std::unexpected(Err(ErrorKind::kNotFound, "no_ladder",
+                               "this rank job has no ladder (submit it with \"ladder\": {\"axis\", \"levels\"})"));
+  }
+  return plots::LadderSvg(job.result);
+}
+
 // --- train and mpc plots -------------------------------------------------------------
 
 Result<std::string> CurvePlot(PlotState& st, const JobData& job) {
@@ -273,7 +283,7 @@ Result<std::string> MpcPlot(PlotState& st, const JobData& job, const HttpRequest
 
 // The plots each kind has (for 404 messages).
 std::string_view PlotsOf(std::string_view kind) {
-  if (kind == "rank") return "ranking, trajectories, tree";
+  if (kind == "rank") return "ranking, trajectories, tree, ladder (with a ladder)";
   if (kind == "train") return "curve";
   if (kind == "mpc") return "mpc";
   return "none";
@@ -284,6 +294,7 @@ Result<std::string> Render(PlotState& st, const JobData& job, std::string_view n
   if (kind == "rank" && name == "ranking") return plots::RankingSvg(job.result);
   if (kind == "rank" && name == "trajectories") return TrajectoriesPlot(st, job, req);
   if (kind == "rank" && name == "tree") return TreePlot(st, job, req);
+  if (kind == "rank" && name == "ladder") return LadderPlot(job);
   if (kind == "train" && name == "curve") return CurvePlot(st, job);
   if (kind == "mpc" && name == "mpc") return MpcPlot(st, job, req);
   return std::unexpected(Err(ErrorKind::kNotFound, "no_such_plot",

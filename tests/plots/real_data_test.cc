@@ -9,6 +9,7 @@
 #include "baselines/reference_policies.h"
 #include "mcts/mcts_policy.h"
 #include "mcts/rank.h"
+#include "plots/ladder_svg.h"
 #include "plots/ranking_svg.h"
 #include "plots/trajectories_svg.h"
 #include "plots/tree_svg.h"
@@ -52,6 +53,33 @@ TEST(RealData, RankingOfTwoPaperRewards) {
   ASSERT_TRUE(doc.well_formed) << doc.error;
   EXPECT_EQ(doc.series, (std::vector<std::string>{"mean steps", "hold", "pure-pursuit"}));
   EXPECT_EQ(doc.classes.at("bar"), 2);
+}
+
+// A real speed ladder: a paper reward against one that pays for leaving, which clearly
+// fails the easy level (0 of 4 tracks: Wilson upper bound < 0.5) and skips the hard one.
+TEST(RealData, SpeedLadderWithAnEarlyStop) {
+  auto leaving = reward::Compile("off_track ? 100 : 0");
+  ASSERT_TRUE(leaving);
+  const std::vector<mcts::Candidate> candidates = {
+      {"paper_r4", Load("paper_r4.rwd")},
+      {"leaving_pays", std::make_shared<reward::CompiledReward>(std::move(*leaving))}};
+  mcts::RankConfig config = TinyConfig();
+  config.env.max_steps = 40;
+  config.mcts.iterations = 8;
+  config.tracks = 4;
+  config.references = false;
+  config.ladder = mcts::LadderConfig{mcts::LadderAxis::kSpeed, {10, 40}, true};
+  auto report = mcts::Rank(candidates, config);
+  ASSERT_TRUE(report) << report.error().message;
+  const nlohmann::json j = mcts::ToJson(*report);
+  auto svg = LadderSvg(j);
+  ASSERT_TRUE(svg) << svg.error().message;
+  const auto doc = testing::ParseSvg(*svg);
+  ASSERT_TRUE(doc.well_formed) << doc.error;
+  EXPECT_EQ(doc.series, (std::vector<std::string>{"leaving_pays", "paper_r4"}));
+  EXPECT_EQ(doc.classes.at("point"), 3);
+  EXPECT_EQ(doc.classes.at("skipped"), 1);
+  EXPECT_EQ(doc.classes.at("ceiling"), 1);
 }
 
 TEST(RealData, TracesAndTreeOfOneSeed) {

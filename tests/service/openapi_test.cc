@@ -244,5 +244,39 @@ TEST(OpenApi, ServerResponsesSatisfyTheSpec) {
   EXPECT_EQ(metrics->status, 200);
 }
 
+// A rank job with a ladder: its job, its result (RankResult with the ladder) and the
+// plot route's answers match the contract.
+TEST(OpenApi, RankLadderJobSatisfiesTheSpec) {
+  testing::TestServer s({.workers = 1});
+  auto c = s.Client();
+  const json body = {{"kind", "rank"},
+                     {"rewards", {{{"name", "a"}, {"source", "off_track ? 0 : 1"}}, {{"name", "b"}, {"source", "1 - abs(d)"}}}},
+                     {"tracks", {{"count", 2}}},
+                     {"mcts", {{"iterations", 10}, {"rollout", "hold"}, {"reuse", true}}},
+                     {"env", {{"max_steps", 30}}},
+                     {"references", false},
+                     {"ladder", {{"axis", "iterations"}, {"levels", {5, 10}}}}};
+  auto queued = c.Post("/v1/jobs", body.dump(), "application/json");
+  Conforms(queued, "post", "/v1/jobs");
+  const std::string id = Json(queued)["id"];
+  auto done = c.Get(("/v1/jobs/" + id + "?wait=60").c_str());
+  Conforms(done, "get", "/v1/jobs/{id}");
+  const json job = Json(done);
+  ASSERT_EQ(job["state"], "succeeded") << job.dump();
+  EXPECT_EQ(Check(job["result"], json{{"$ref", "#/components/schemas/RankResult"}}, "result"), "");
+  EXPECT_EQ(Check(job["config"]["mcts"], json{{"$ref", "#/components/schemas/MctsConfig"}}, "config.mcts"), "");
+  ASSERT_TRUE(job["result"].contains("ladder"));
+  EXPECT_EQ(Check(json{{"axis", "speed"}}, json{{"$ref", "#/components/schemas/LadderRequest"}}, "ladder"),
+            "ladder: missing required key 'levels'");
+  auto bad = c.Post("/v1/jobs", json{{"kind", "rank"}, {"rewards", body["rewards"]}, {"ladder", {{"axis", "speed"}}}}.dump(),
+                    "application/json");
+  Conforms(bad, "post", "/v1/jobs");
+  EXPECT_EQ(bad->status, 422);
+  auto plot = c.Get(("/v1/jobs/" + id + "/plots/ladder.svg").c_str());
+  ASSERT_TRUE(plot);
+  EXPECT_EQ(plot->status, 200);
+  Conforms(c.Get("/v1/jobs/job_none/plots/ladder.svg"), "get", "/v1/jobs/{id}/plots/{name}.svg");
+}
+
 }  // namespace
 }  // namespace ra::service
