@@ -575,6 +575,69 @@
     return fig;
   }
 
+  // The CLI's words: steps separate the pair, or only the |d| tie-break does, or neither.
+  function separationText(r) {
+    if (r.separated_from_next) return 'separated';
+    return r.abs_d_separated_from_next ? 'NOT separated (|d| is)' : '≈ NOT separated';
+  }
+
+  // Candidates whose reward was not finite: left out of the ranking, with the reason.
+  function failedList(result) {
+    const failed = result.failed || [];
+    if (failed.length === 0) return [];
+    return [h('h4', {}, 'Failed candidates (not ranked)'),
+      h('ul', { class: 'failed', id: 'failed-candidates' }, failed.map((f) => {
+        const err = f.error || {};
+        return h('li', {}, h('strong', {}, f.name), ` — ${err.message || 'failed'}${err.code ? ` (${err.code})` : ''}`);
+      }))];
+  }
+
+  const LADDER_UNITS = { speed: 'm/s', lane_half_width: 'm', iterations: 'iterations' };
+
+  // Candidate × level mean steps (CI below), the area with its CI, the hardest level
+  // passed and whether the area separates a candidate from the next; best first.
+  function ladderTable(ladder) {
+    const levels = ladder.levels || [];
+    const unit = LADDER_UNITS[ladder.axis] || '';
+    const cands = ladder.candidates || [];
+    const sep = ladder.separated_from_next || [];
+    const head = ['#', 'Candidate', ...levels.map((l) => `${l} ${unit}`), 'Area [95 % CI]', 'Hardest passed', 'vs next'];
+    const cell = (row) => {
+      if (!row || row.skipped) return h('td', { class: 'skipped' }, 'skipped');
+      const ci = Array.isArray(row.ci95) ? `[${fixed(row.ci95[0], 1)}, ${fixed(row.ci95[1], 1)}]` : '';
+      return h('td', { title: `success ${Math.round((row.success_rate || 0) * 100)} %, mean |d| ${fixed(row.mean_abs_d, 3)} m` },
+        fixed(row.mean_steps, 1), h('br', {}), h('span', { class: 'ci' }, ci));
+    };
+    const body = h('tbody', {}, cands.map((c, i) => {
+      const ci = Array.isArray(c.auc_ci95) ? ` [${fixed(c.auc_ci95[0], 3)}, ${fixed(c.auc_ci95[1], 3)}]` : '';
+      const passed = c.hardest_passed === null || c.hardest_passed === undefined ? 'none' : `${c.hardest_passed} ${unit}`;
+      const vs = i === cands.length - 1 ? '' : sep[i] ? 'separated' : '≈ NOT separated';
+      return h('tr', {}, h('td', {}, i + 1), h('th', { scope: 'row' }, c.name),
+        levels.map((_, k) => cell((c.levels || [])[k])),
+        h('td', {}, `${c.auc_is_upper_bound ? '≤ ' : ''}${fixed(c.auc, 3)}`, h('span', { class: 'ci' }, ci)),
+        h('td', {}, passed), h('td', {}, vs));
+    }));
+    const stopped = cands.some((c) => c.auc_is_upper_bound);
+    const note = `${ladder.episodes_run ?? '?'} of ${ladder.episodes_full_grid ?? '?'} candidate episodes of the full grid run. ` +
+      `Passing a level: success ≥ ${Math.round((ladder.pass_success_rate ?? 0.95) * 100)} %. ` +
+      (stopped ? `“skipped”: not run after a clear failure (success upper bound < ${ladder.clearly_failed_bound ?? 0.5}); ` +
+        'its area (≤) carries the failed level\'s steps forward and is an upper bound.' : '');
+    return [h('table', { class: 'result ladder', id: 'ladder-table' },
+      h('caption', {}, `Ladder over ${ladder.axis}: mean steps per level [95 % CI]; area = mean normalised steps over the levels, best first`),
+      h('thead', {}, h('tr', {}, head.map((c) => h('th', { scope: 'col' }, c)))), body),
+    h('p', { class: 'muted' }, note)];
+  }
+
+  function ladderSection(job) {
+    const ladder = job.result && job.result.ladder;
+    if (!ladder) return [];
+    const fig = plotFigure(plotUrl(job.id, 'ladder'),
+      `Line chart of mean steps per ${ladder.axis} level for each candidate with 95 % confidence bands; hollow markers are skipped levels`,
+      'Ladder.');
+    fig.id = 'plot-ladder';
+    return [h('h3', {}, `Ladder over ${ladder.axis}`), ...ladderTable(ladder), fig];
+  }
+
   function rankTable(result) {
     const head = ['Rank', 'Candidate', 'Mean steps', '95 % CI', 'Median', 'Success', 'Mean |d| (m)',
       'Mean |ψ| (rad)', 'Return', 'Episodes', 'vs next'];
@@ -588,7 +651,7 @@
       h('td', {}, fixed(r.mean_return, 2)), h('td', {}, r.episodes ?? '—'), h('td', {}, sep));
     const ranking = result.ranking || [];
     const body = h('tbody', {}, ranking.map((r, i) => row(r, r.rank ?? i + 1,
-      i === ranking.length - 1 ? '' : r.separated_from_next ? 'separated' : '≈ not separated')));
+      i === ranking.length - 1 ? '' : separationText(r))));
     const refs = (result.references || []).map((r) => row(r, 'ref', ''));
     if (refs.length) {
       body.append(h('tr', { class: 'refs-head' }, h('td', { colspan: head.length }, 'References (same tracks, not ranked)')));
@@ -656,7 +719,9 @@
     const result = job.result;
     if (job.state === 'succeeded' && result) {
       if (job.kind === 'rank') {
-        parts.push(h('h3', {}, 'Result'), rankTable(result));
+        const easiest = result.ladder ? ' (the ladder\'s easiest level)' : '';
+        parts.push(h('h3', {}, `Result${easiest}`), rankTable(result), ...failedList(result));
+        parts.push(...ladderSection(job));
         parts.push(...rankPlots(job));
       } else if (job.kind === 'train') {
         parts.push(h('h3', {}, 'Learning curve'),

@@ -7,6 +7,7 @@
 // Scenarios: a spec with an error shows it at its line and column; a rank job submitted
 // from the form (tiny config) shows its progress bar reach 100 % and its ranking plot; a
 // reward named <img src=x onerror=alert(1)> is rendered as text (no dialog, no <img>);
+// a rank job with a ladder shows its ladder table, ladder.svg and its failed candidate;
 // the page shows "reconnecting" while the server is down and resumes after a restart.
 import { spawn } from 'node:child_process';
 import { existsSync, mkdirSync, mkdtempSync, rmSync } from 'node:fs';
@@ -209,6 +210,49 @@ async function main() {
     await page.waitForSelector(`tr[data-job="${jobId}"]`);
     expect(dialogs.length === 0, `no dialog fired: ${dialogs.join(' | ')}`);
     await page.screenshot({ path: join(shots, '04-list.png'), fullPage: true });
+  });
+
+  await step('a rank job with a ladder shows the ladder table, ladder.svg and the failed candidate', async () => {
+    // Submitted through the API (the form has no ladder fields): a survivor, a reward that
+    // pays for leaving (fails 10 m/s on every track, so 40 m/s is skipped) and one whose
+    // value is never finite (listed as failed).
+    const body = {
+      kind: 'rank',
+      rewards: [{ name: 'survive', source: 'off_track ? 0 : 1' }, { name: 'leave', source: 'off_track ? 100 : 0' },
+        { name: 'broken', source: 'log(abs(d) - 5)' }],
+      tracks: { seed: 0, count: 4 }, mcts: { iterations: 10 }, env: { max_steps: 30 }, references: false,
+      ladder: { axis: 'speed', levels: [10, 40] },
+    };
+    const queued = await page.evaluate(async (b) => {
+      const r = await fetch('/v1/jobs', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(b) });
+      return { status: r.status, body: await r.json() };
+    }, body);
+    expect(queued.status === 202, `ladder job queued: ${JSON.stringify(queued)}`);
+    await page.goto(`${base}/#/jobs/${queued.body.id}`);
+    await page.waitForSelector('#job-state .state-succeeded', { timeout: 120000 });
+    await page.waitForSelector('#ladder-table');
+    const rows = await page.locator('#ladder-table tbody tr').allTextContents();
+    expect(rows.length === 2, `two ranked candidates in the ladder: ${rows}`);
+    expect(rows[0].includes('survive') && rows[1].includes('leave'), `ladder order survive, leave: ${rows}`);
+    const heads = await page.locator('#ladder-table thead th').allTextContents();
+    expect(heads.includes('10 m/s') && heads.includes('40 m/s'), `level columns: ${heads}`);
+    expect(await page.locator('#ladder-table td.skipped').count() === 1, 'leave skips 40 m/s');
+    const failed = await page.textContent('#failed-candidates');
+    expect(/broken/.test(failed) && /non_finite_reward/.test(failed), `failed candidate listed: ${failed}`);
+    const vs = await page.locator('#ranking-table tbody tr').first().locator('td').last().textContent();
+    expect(['separated', 'NOT separated (|d| is)', '≈ NOT separated'].includes(vs), `vs next: ${vs}`);
+    await page.waitForFunction(() => {
+      const img = document.querySelector('#plot-ladder img');
+      return img && img.complete && img.naturalWidth > 0;
+    });
+    const size = await page.evaluate(() => {
+      const img = document.querySelector('#plot-ladder img');
+      return [img.naturalWidth, img.naturalHeight];
+    });
+    expect(size[0] === 800 && size[1] === 500, `ladder plot is 800×500: ${size}`);
+    await page.locator('#ladder-table').scrollIntoViewIfNeeded();
+    await page.screenshot({ path: join(shots, '06-ladder.png'), fullPage: true });
+    await page.locator('#plot-ladder').screenshot({ path: join(shots, '07-ladder-plot.png') });
   });
 
   await step('the page says "reconnecting" while the server is down and resumes', async () => {
