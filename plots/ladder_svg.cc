@@ -208,8 +208,8 @@ std::vector<LegendEntry> Legend(const std::vector<CandidateLine>& lines, const n
                       StyleFor(static_cast<int>(i)), Sample::kLineAndMarker});
   }
   legend.push_back({"shade, whisker: 95 % CI", {"#999999", "", Marker::kCircle}, Sample::kBar});
-  if (any_skipped) legend.push_back({"hollow, dotted: skipped", CeilingStyle(), Sample::kText});
-  if (any_unseparated) legend.push_back({"\xE2\x89\x88 area not separated from next", CeilingStyle(), Sample::kText});
+  if (any_skipped) legend.push_back({"\xE2\x97\x8B hollow, dotted: skipped", CeilingStyle(), Sample::kText});
+  if (any_unseparated) legend.push_back({"\xE2\x89\x88 not separated from next", CeilingStyle(), Sample::kText});
   if (std::isfinite(max_steps)) legend.push_back({fmt::format("max_steps = {}", max_steps), CeilingStyle(), Sample::kLine});
   return legend;
 }
