@@ -49,7 +49,7 @@ TEST(LadderJob, ResultAndPlotOverHttp) {
   ASSERT_TRUE(svg);
   EXPECT_EQ(svg->status, 200) << svg->body;
   EXPECT_EQ(svg->get_header_value("Content-Type"), "image/svg+xml; charset=utf-8");
-  EXPECT_TRUE(svg->body.starts_with("<svg")) << svg->body.substr(0, 80);
+  EXPECT_NE(svg->body.find("<svg xmlns=\"http://www.w3.org/2000/svg\""), std::string::npos) << svg->body.substr(0, 80);
   for (const auto& n : names) EXPECT_NE(svg->body.find("data-series=\"" + n + "\""), std::string::npos) << n;
   EXPECT_NE(svg->body.find("speed (m/s)"), std::string::npos);
 }
