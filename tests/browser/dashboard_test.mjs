@@ -253,6 +253,9 @@ async function main() {
     await page.locator('#ladder-table').scrollIntoViewIfNeeded();
     await page.screenshot({ path: join(shots, '06-ladder.png'), fullPage: true });
     await page.locator('#plot-ladder').screenshot({ path: join(shots, '07-ladder-plot.png') });
+    // The next step watches the jobs list.
+    await page.goto(`${base}/#/`);
+    await page.waitForSelector(`tr[data-job="${jobId}"] .state-succeeded`);
   });
 
   await step('the page says "reconnecting" while the server is down and resumes', async () => {
