@@ -372,7 +372,7 @@ CommandRegistrar reg("rank", [](CLI::App& app, CliContext& ctx) {
   sub->add_option("--trace", a->trace_path, "CSV of every candidate's trajectory on the trace seed");
   sub->add_option("--tree-at", a->tree_at, "STEP FILE.json: search trees at that decision")->expected(2);
   sub->add_flag("--mpc", a->mpc, "Solve the Ipopt MPC upper bound on every track and attach it");
-  sub->add_option("--svg", a->svg_dir, "Write ranking.svg, trajectories.svg (and tree.svg) here");
+  sub->add_option("--svg", a->svg_dir, "Write ranking.svg, trajectories.svg (and tree.svg; ladder.svg with --ladder) here");
   sub->add_flag("--json", a->json, "Machine-readable output");
   sub->callback([a, &ctx] { ctx.exit_code = RunRank(*a); });
 });
