@@ -251,7 +251,12 @@ components:
         attempts: {type: integer, description: Times a worker claimed it (2 after a crash and re-run).}
         cancel_requested: {type: boolean}
         config: {type: object, description: The normalised config (absent in listings).}
-        result: {type: [object, "null"], description: "rank: a RankResult (ranking, failed, references, adaptive, config, wall_s, candidate_cpu_s, sim_steps, ladder); train: reward, training, evaluation, model; mpc: tracks; tune: best, trace, …; gate: verdict, reasons, rules, candidate, baseline, ranking, config (absent in listings)."}
+        result:
+          description: "rank: a RankResult (ranking, failed, references, adaptive, config, wall_s, candidate_cpu_s, sim_steps, ladder); train: reward, training, evaluation, model; mpc: tracks; tune: best, trace, …; gate: verdict, reasons, rules, candidate, baseline, ranking, config (absent in listings)."
+          anyOf:
+            - {$ref: '#/components/schemas/RankResult'}
+            - {type: object, description: "The other kinds' results."}
+            - {type: "null"}
         error: {type: [object, "null"], description: "{code, message, field?} of a failed or cancelled job (absent in listings)."}
         cached: {type: boolean, description: Present and true when answered from an identical succeeded job.}
         links: {type: object}
