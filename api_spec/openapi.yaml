@@ -571,12 +571,13 @@ paths:
           content:
             application/json:
               schema: {$ref: '#/components/schemas/Health'}
-              example: {status: ok, version: 0.1.0, store: {backend: sqlite, schema_version: 3, ok: true}, kinds: [gate, mpc, rank, train, tune], workers: 1, auth: false}
+              example: {status: ok, version: 0.1.0, store: {backend: sqlite, schema_version: 4, ok: true}, kinds: [gate, mpc, rank, train, tune], workers: 1, auth: false}
         '503': {$ref: '#/components/responses/Unavailable'}
   /v1/limits:
     get:
       operationId: limits
       summary: The caps a request is checked against (per field, estimated totals, HTTP bounds).
+      security: []  # public: no token needed
       description: |
         jobs - per-field caps and the totals estimated from a job's whole config at submission
         (simulator steps, DQN multiply-adds, track samples, replay bytes; 422 over_limit naming
