@@ -5,10 +5,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <iterator>
 #include <sstream>
+#include <utility>
+
+#include "cli/command_registry.h"
 
 namespace ra::cli {
 
@@ -45,5 +49,23 @@ void DrawProgress(const std::string& label, double fraction, double eta_s) {
 }
 
 void EndProgress() { std::fprintf(stderr, "\n"); }
+
+}  // namespace ra::cli
+
+namespace ra::cli {
+
+int WriteExperimentResults(const std::string& dir, const nlohmann::json& results, const std::string& markdown) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  for (const auto& [name, text] : {std::pair<std::string, std::string>{"results.json", results.dump(2) + "\n"},
+                                   std::pair<std::string, std::string>{"results.md", markdown}}) {
+    if (auto w = WriteFile(dir + "/" + name, text); !w) {
+      std::fprintf(stderr, "error: %s\n", w.error().message.c_str());
+      return kExitFailure;
+    }
+  }
+  std::printf("%s", markdown.c_str());
+  return kExitOk;
+}
 
 }  // namespace ra::cli

@@ -3,6 +3,8 @@
 
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "common/error.h"
 
 namespace ra::cli {
@@ -12,6 +14,10 @@ Result<std::string> ReadInput(const std::string& path);
 
 // Writes a whole file (truncating).
 Status WriteFile(const std::string& path, const std::string& contents);
+
+// An experiment's results.json and results.md into `dir` (created), the Markdown echoed
+// on stdout; returns the exit code.
+int WriteExperimentResults(const std::string& dir, const nlohmann::json& results, const std::string& markdown);
 
 // True when stderr is a terminal (progress bars are drawn only then).
 bool StderrIsTerminal();

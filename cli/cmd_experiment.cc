@@ -9,7 +9,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -443,18 +442,7 @@ int RunExperiment(const ExperimentArgs& a) {
                     mcts_wall, mcts_steps);
   md += fmt::format("\nTotal elapsed time {:.1f} s on {} threads.\n", total_wall, threads);
 
-  std::error_code ec;
-  std::filesystem::create_directories(a.out_dir, ec);
-  if (auto w = WriteFile(a.out_dir + "/results.json", results.dump(2) + "\n"); !w) {
-    std::fprintf(stderr, "error: %s\n", w.error().message.c_str());
-    return kExitFailure;
-  }
-  if (auto w = WriteFile(a.out_dir + "/results.md", md); !w) {
-    std::fprintf(stderr, "error: %s\n", w.error().message.c_str());
-    return kExitFailure;
-  }
-  std::printf("%s", md.c_str());
-  return kExitOk;
+  return WriteExperimentResults(a.out_dir, results, md);
 }
 
 CommandRegistrar reg("experiment", [](CLI::App& app, CliContext& ctx) {

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <functional>
 #include <memory>
 
@@ -544,18 +543,7 @@ int RunLadderStudy(const LadderStudyArgs& a) {
                     speed_labels.front(), one_ranking_cpu, a.dqn_steps, one_training_cpu,
                     one_training_cpu > 0 ? one_ranking_cpu / one_training_cpu : 0.0);
 
-  std::error_code ec;
-  std::filesystem::create_directories(a.out_dir, ec);
-  if (auto w = WriteFile(a.out_dir + "/results.json", results.dump(2) + "\n"); !w) {
-    std::fprintf(stderr, "error: %s\n", w.error().message.c_str());
-    return kExitFailure;
-  }
-  if (auto w = WriteFile(a.out_dir + "/results.md", md); !w) {
-    std::fprintf(stderr, "error: %s\n", w.error().message.c_str());
-    return kExitFailure;
-  }
-  std::printf("%s", md.c_str());
-  return kExitOk;
+  return WriteExperimentResults(a.out_dir, results, md);
 }
 
 }  // namespace ra::cli
