@@ -100,7 +100,9 @@ TEST(Fuzz, JobAndRewardEndpointsNeverAnswer5xxOrDie) {
   for (int i = 0; i < kRequests; ++i) {
     const std::size_t pick = rng() % Seeds().size();
     json body = Seeds()[pick];
-    const int rounds = 1 + static_cast<int>(rng() % 3);
+    // Some requests keep their valid seed body, so the accepted paths (jobs queued and
+    // cancelled, rewards stored) are exercised too, whatever the request count.
+    const int rounds = static_cast<int>(rng() % 4);
     for (int k = 0; k < rounds; ++k) MutateValue(body, rng);
     std::string text = body.dump(-1, ' ', false, json::error_handler_t::replace);
     if (rng() % 4 == 0) text = MutateBytes(text, rng);
