@@ -25,7 +25,9 @@ for block in ci-curl ci-cli webhook-receiver; do
 done
 free_port() {
   for _ in $(seq 50); do
-    local p=$(( 20000 + RANDOM % 40000 ))
+    # Below Linux's ephemeral range (32768+), where other tests' outgoing connections
+    # would hold the port we probe as free.
+    local p=$(( 20000 + RANDOM % 12000 ))
     if ! (exec 3<>/dev/tcp/127.0.0.1/$p) 2>/dev/null; then echo "$p"; return; fi
   done
   return 1
@@ -39,9 +41,27 @@ weak="$src/tests/data/gate/survival.rwd"
 printf 'off_track ? -1 :\n' > "$work/broken.rwd"
 
 mkdir "$work/receiver" "$work/run"
-(cd "$work/receiver" && RA_WEBHOOK_SECRET=$secret RECEIVER_PORT=$rport exec setsid bash "$work/webhook-receiver.sh") \
-  > "$work/received.txt" 2>&1 &
-receiver=$!
+# A port probed free can still be taken before the receiver binds it (other tests run in
+# parallel): start it until it listens, on a fresh port each time.
+start_receiver() {
+  for _ in 1 2 3 4 5; do
+    (cd "$work/receiver" && RA_WEBHOOK_SECRET=$secret RECEIVER_PORT=$rport exec setsid bash "$work/webhook-receiver.sh") \
+      > "$work/received.txt" 2>&1 &
+    receiver=$!
+    for _ in $(seq 50); do
+      (exec 3<>/dev/tcp/127.0.0.1/$rport) 2>/dev/null && return 0
+      kill -0 "$receiver" 2>/dev/null || break
+      sleep 0.1
+    done
+    kill -- "-$receiver" 2>/dev/null || true
+    wait "$receiver" 2>/dev/null || true
+    receiver=""
+    rport=$(free_port)
+    [ "$port" != "$rport" ] || rport=$(free_port)
+  done
+  return 1
+}
+start_receiver || fail "the webhook receiver did not start"
 "$bin" serve --db "$work/ci.db" --port "$port" --token ci-token --log-level warn \
   --webhook-allow 127.0.0.1 --webhook-secret "$secret" --webhook-backoff 0.2 &
 pids+=($!)
