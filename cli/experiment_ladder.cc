@@ -346,19 +346,25 @@ int RunLadderStudy(const LadderStudyArgs& a) {
   double train_cpu = 0, eval_cpu = 0;
   std::int64_t train_steps = 0;
   std::vector<double> level_train_cpu;
-  for (double speed : a.speed_ladder.levels) {
+  // Trains and evaluates one DQN level into `out`, adding its cost to the totals.
+  const auto run_level = [&](double speed, std::int64_t steps, const std::string& label,
+                             std::vector<LevelScores>& out) {
     sim::EnvConfig env = rc.env;
     env.speed = speed;
-    auto level = TrainAndEvaluate(a, *specs, env, a.dqn_steps, fmt::format("{:g} m/s", speed));
+    auto level = TrainAndEvaluate(a, *specs, env, steps, label);
     if (!level) {
       std::fprintf(stderr, "error: %s\n", level.error().message.c_str());
-      return kExitFailure;
+      return false;
     }
     train_cpu += level->train_cpu_s;
     eval_cpu += level->eval_cpu_s;
     train_steps += level->train_steps;
     level_train_cpu.push_back(level->train_cpu_s);
-    dqn_speed.push_back(std::move(level->scores));
+    out.push_back(std::move(level->scores));
+    return true;
+  };
+  for (double speed : a.speed_ladder.levels) {
+    if (!run_level(speed, a.dqn_steps, fmt::format("{:g} m/s", speed), dqn_speed)) return kExitFailure;
   }
   for (std::int64_t budget : a.dqn_checkpoints) {
     const auto& levels = a.speed_ladder.levels;
@@ -367,17 +373,7 @@ int RunLadderStudy(const LadderStudyArgs& a) {
       dqn_budget.push_back(dqn_speed[static_cast<std::size_t>(same - levels.begin())]);
       continue;
     }
-    sim::EnvConfig env = rc.env;
-    env.speed = a.budget_speed;
-    auto level = TrainAndEvaluate(a, *specs, env, budget, fmt::format("{} steps", budget));
-    if (!level) {
-      std::fprintf(stderr, "error: %s\n", level.error().message.c_str());
-      return kExitFailure;
-    }
-    train_cpu += level->train_cpu_s;
-    eval_cpu += level->eval_cpu_s;
-    train_steps += level->train_steps;
-    dqn_budget.push_back(std::move(level->scores));
+    if (!run_level(a.budget_speed, budget, fmt::format("{} steps", budget), dqn_budget)) return kExitFailure;
   }
 
   // --- Agreement with bootstrap CIs over tracks and training seeds, per rollout policy.

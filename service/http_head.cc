@@ -6,15 +6,10 @@
 #include <cstdint>
 #include <vector>
 
+#include "service/ascii_lower.h"
+
 namespace ra::service {
 namespace {
-
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  std::transform(out.begin(), out.end(), out.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return out;
-}
 
 std::string_view Trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -90,7 +85,7 @@ HeadVerdict InspectHead(std::string& head, const HeadLimits& limits) {
     if (colon == std::string_view::npos || colon == 0) {
       return Refuse(400, "bad_request", "header line " + std::to_string(i) + " has no 'name: value' form");
     }
-    const std::string name = Lower(Trim(lines[i].substr(0, colon)));
+    const std::string name = AsciiLower(Trim(lines[i].substr(0, colon)));
     const std::string_view value = Trim(lines[i].substr(colon + 1));
     if (name == "content-length") {
       std::uint64_t n = 0;
@@ -101,15 +96,15 @@ HeadVerdict InspectHead(std::string& head, const HeadLimits& limits) {
       has_length = true;
       length = n;
     } else if (name == "transfer-encoding") {
-      if (Lower(value) != "chunked") {
+      if (AsciiLower(value) != "chunked") {
         return Refuse(501, "not_implemented", "only 'Transfer-Encoding: chunked' is supported");
       }
       has_te = true;
-    } else if (name == "content-type" && Lower(value).starts_with("multipart/")) {
+    } else if (name == "content-type" && AsciiLower(value).starts_with("multipart/")) {
       return Refuse(415, "unsupported_media_type",
                     "multipart bodies are not accepted; send 'Content-Type: application/json'");
     } else if (name == "connection") {
-      const std::string c = Lower(value);
+      const std::string c = AsciiLower(value);
       if (c.find("close") != std::string::npos) v.wants_close = true;
       if (c.find("keep-alive") != std::string::npos) keep_alive = true;
     }

@@ -4,16 +4,10 @@
 #include <cctype>
 
 #include "service/api_error.h"
+#include "service/ascii_lower.h"
 
 namespace ra::service {
 namespace {
-
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  std::transform(out.begin(), out.end(), out.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return out;
-}
 
 // "host:port" / "[v6]:port" / "host" → (host, port or -1 when absent or bad).
 std::pair<std::string, int> SplitHostPort(std::string_view s) {
@@ -31,13 +25,13 @@ std::pair<std::string, int> SplitHostPort(std::string_view s) {
     host = s.substr(0, colon);
     port = s.substr(colon + 1);
   }
-  if (port.empty()) return {Lower(host), -1};
+  if (port.empty()) return {AsciiLower(host), -1};
   int p = 0;
   for (char c : port) {
     if (!std::isdigit(static_cast<unsigned char>(c)) || p > 65535) return {"", -2};
     p = p * 10 + (c - '0');
   }
-  return {Lower(host), p};
+  return {AsciiLower(host), p};
 }
 
 HttpResponse Forbidden(std::string message) {
@@ -47,7 +41,7 @@ HttpResponse Forbidden(std::string message) {
 }  // namespace
 
 bool IsLoopbackHost(std::string_view host) {
-  const std::string h = Lower(host);
+  const std::string h = AsciiLower(host);
   return h == "localhost" || h == "::1" || h == "[::1]" || h.starts_with("127.");
 }
 
@@ -57,7 +51,7 @@ bool OriginPolicy::IsOurHost(std::string_view host_header) const {
   const int ours = port_ ? port_->load() : 0;
   if (port >= 0 && ours != 0 && port != ours) return false;
   if (port < 0 && ours != 80 && ours != 0) return false;
-  return IsLoopbackHost(host) || host == Lower(bind_host_);
+  return IsLoopbackHost(host) || host == AsciiLower(bind_host_);
 }
 
 std::optional<HttpResponse> OriginPolicy::Check(const HttpRequest& req) const {
@@ -71,7 +65,7 @@ std::optional<HttpResponse> OriginPolicy::Check(const HttpRequest& req) const {
     return Forbidden("cross-site requests may not change anything on a server without a token");
   }
   if (const auto origin = req.Header("origin")) {
-    const std::string o = Lower(*origin);
+    const std::string o = AsciiLower(*origin);
     if (!o.starts_with("http://") || !IsOurHost(std::string_view(o).substr(7))) {
       return Forbidden("requests from origin '" + std::string(*origin) +
                        "' may not change anything on a server without a token (start it with --token)");

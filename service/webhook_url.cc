@@ -4,13 +4,10 @@
 #include <cctype>
 #include <charconv>
 
+#include "service/ascii_lower.h"
+
 namespace ra::service {
 namespace {
-
-std::string Lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
 
 bool HostChar(char c) {
   return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.' || c == '_';
@@ -28,7 +25,7 @@ Result<WebhookUrl> ParseWebhookUrl(const std::string& url, const std::string& fi
   WebhookUrl out;
   const std::size_t sep = url.find("://");
   if (sep == std::string::npos) return FieldError(field, "must be an absolute http:// or https:// URL");
-  out.scheme = Lower(url.substr(0, sep));
+  out.scheme = AsciiLower(url.substr(0, sep));
   if (out.scheme != "http" && out.scheme != "https") return FieldError(field, "scheme must be http or https");
   std::string rest = url.substr(sep + 3);
   if (rest.find('#') != std::string::npos) return FieldError(field, "must not have a fragment");
@@ -41,14 +38,14 @@ Result<WebhookUrl> ParseWebhookUrl(const std::string& url, const std::string& fi
   if (!authority.empty() && authority[0] == '[') {
     const std::size_t close = authority.find(']');
     if (close == std::string::npos) return FieldError(field, "has an unterminated IPv6 literal");
-    out.host = Lower(authority.substr(1, close - 1));
+    out.host = AsciiLower(authority.substr(1, close - 1));
     if (close + 1 < authority.size()) {
       if (authority[close + 1] != ':') return FieldError(field, "has junk after the IPv6 literal");
       port_text = authority.substr(close + 2);
     }
   } else {
     const std::size_t colon = authority.find(':');
-    out.host = Lower(authority.substr(0, colon));
+    out.host = AsciiLower(authority.substr(0, colon));
     if (colon != std::string::npos) port_text = authority.substr(colon + 1);
     if (!std::all_of(out.host.begin(), out.host.end(), HostChar)) return FieldError(field, "has an invalid host");
   }
@@ -68,7 +65,7 @@ Result<WebhookUrl> ParseWebhookUrl(const std::string& url, const std::string& fi
 
 bool Allowed(const WebhookUrl& url, const std::vector<std::string>& allow) {
   for (const std::string& raw : allow) {
-    const std::string entry = Lower(raw);
+    const std::string entry = AsciiLower(raw);
     if (entry == url.host) return true;
     const std::size_t colon = entry.rfind(':');
     if (colon == std::string::npos) continue;
