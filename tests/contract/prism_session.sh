@@ -23,13 +23,7 @@ trap cleanup EXIT
 
 bash "$src/tests/e2e/readme_block.sh" "$src/README.md" curl-session > "$work/session.sh"
 bash "$src/tests/e2e/readme_block.sh" "$src/README.md" ci-curl > "$work/ci.sh"
-free_port() {
-  for _ in $(seq 50); do
-    local p=$(( 20000 + RANDOM % 40000 ))
-    if ! (exec 3<>/dev/tcp/127.0.0.1/$p) 2>/dev/null; then echo "$p"; return; fi
-  done
-  return 1
-}
+source "$src/tests/e2e/free_port.sh"
 up=$(free_port)
 px=$(free_port)
 [ "$up" != "$px" ] || px=$(free_port)

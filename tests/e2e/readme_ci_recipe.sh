@@ -23,15 +23,7 @@ for block in ci-curl ci-cli webhook-receiver; do
   bash "$src/tests/e2e/readme_block.sh" "$src/README.md" "$block" > "$work/$block.sh"
   test -s "$work/$block.sh" || fail "no $block block in README.md"
 done
-free_port() {
-  for _ in $(seq 50); do
-    # Below Linux's ephemeral range (32768+), where other tests' outgoing connections
-    # would hold the port we probe as free.
-    local p=$(( 20000 + RANDOM % 12000 ))
-    if ! (exec 3<>/dev/tcp/127.0.0.1/$p) 2>/dev/null; then echo "$p"; return; fi
-  done
-  return 1
-}
+source "$src/tests/e2e/free_port.sh"
 port=$(free_port)
 rport=$(free_port)
 [ "$port" != "$rport" ] || rport=$(free_port)

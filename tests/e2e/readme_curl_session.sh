@@ -11,13 +11,8 @@ trap 'rm -rf "$work"' EXIT
 bash "$src/tests/e2e/readme_block.sh" "$src/README.md" curl-session > "$work/session.sh"
 test -s "$work/session.sh" || { echo "no curl session found in README.md"; exit 1; }
 
-# A free port: one nothing answers on.
-port=""
-for _ in $(seq 50); do
-  p=$(( 20000 + RANDOM % 40000 ))
-  if ! (exec 3<>/dev/tcp/127.0.0.1/$p) 2>/dev/null; then port=$p; break; fi
-done
-test -n "$port" || { echo "no free port"; exit 1; }
+source "$src/tests/e2e/free_port.sh"
+port=$(free_port)
 
 cd "$src"
 PORT=$port RA=$bin DB="$work/e2e.db" TOKEN=e2e-token timeout 600 bash -euo pipefail "$work/session.sh" \
