@@ -40,6 +40,7 @@ struct ExperimentArgs {
   std::int64_t dqn_steps = 200000;
   int train_seeds = 3;
   std::vector<std::string> variants = {"spec", "steering"};
+  int frame_stack = 1;
   std::vector<double> speeds = {10.0, 15.0};
   int iterations = 200;
   int max_steps = 1000;
@@ -82,6 +83,7 @@ int RunLadder(const ExperimentArgs& a) {
   s.dqn_steps = a.dqn_steps;
   s.train_seeds = a.train_seeds;
   s.variant = a.variants.front();
+  s.frame_stack = a.frame_stack;
   s.iterations = a.iterations;
   s.max_steps = a.max_steps;
   s.threads = a.threads;
@@ -314,6 +316,7 @@ int RunExperiment(const ExperimentArgs& a) {
 
   dqn::DqnConfig base;
   base.steps = a.dqn_steps;
+  base.frame_stack = a.frame_stack;
   base.env.max_steps = a.max_steps;
   std::vector<DqnVariant> wanted;
   for (const std::string& name : a.variants) {
@@ -459,6 +462,8 @@ CommandRegistrar reg("experiment", [](CLI::App& app, CliContext& ctx) {
   ra->add_option("--train-seeds", a->train_seeds, "Training seeds per reward");
   ra->add_option("--dqn-variants", a->variants, "DQN variants: spec, steering (comma-separated)")
       ->delimiter(',');
+  ra->add_option("--frame-stack", a->frame_stack,
+                 "Observations per DQN input (1 = memoryless; 4 with variant spec = the paper-faithful agent)");
   ra->add_option("--speeds", a->speeds, "Evaluation speeds, m/s (comma-separated)")->delimiter(',');
   ra->add_option("--iterations", a->iterations, "MCTS iterations per decision");
   ra->add_option("--max-steps", a->max_steps, "Episode step limit (training and evaluation)");

@@ -20,6 +20,10 @@ Result<DqnVariant> VariantByName(const std::string& name, const dqn::DqnConfig& 
   } else {
     return FieldError("dqn_variants", "unknown variant '" + name + "' (known: spec, steering)");
   }
+  if (v.config.frame_stack > 1) {
+    v.label.pop_back();
+    v.label += ", " + std::to_string(v.config.frame_stack) + " frames)";
+  }
   if (auto s = v.config.Validate(); !s) return std::unexpected(s.error());
   return v;
 }

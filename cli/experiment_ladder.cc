@@ -182,6 +182,7 @@ Result<DqnLevel> TrainAndEvaluate(const LadderStudyArgs& a, const std::vector<Lo
   dqn::DqnConfig base;
   base.env = env;
   base.steps = steps;
+  base.frame_stack = a.frame_stack;
   auto variant = VariantByName(a.variant, base);
   if (!variant) return std::unexpected(variant.error());
   DqnLevel out;
@@ -448,6 +449,7 @@ int RunLadderStudy(const LadderStudyArgs& a) {
         {"dqn_checkpoints", budget_levels},
         {"dqn_steps", a.dqn_steps},
         {"dqn_variant", a.variant},
+        {"dqn_frame_stack", a.frame_stack},
         {"train_seeds", a.train_seeds},
         {"mcts", mcts::ToJson(rc.mcts)},
         {"bootstrap_resamples", a.bootstrap}}},
@@ -481,8 +483,9 @@ int RunLadderStudy(const LadderStudyArgs& a) {
   md += fmt::format("- MCTS: {} iterations per decision, H {}, c {}, normalize {}, rollout {}; full grid "
                     "(no early stop).\n", rc.mcts.iterations, rc.mcts.depth, rc.mcts.c, rc.mcts.normalize,
                     mcts::RolloutName(rc.mcts.rollout));
-  md += fmt::format("- DQN: variant `{}`, SPEC defaults, {} training seeds per reward and level, {} steps, "
-                    "trained at the level's speed; greedy evaluation.\n", a.variant, a.train_seeds, a.dqn_steps);
+  md += fmt::format("- DQN: variant `{}`, frame_stack {}, SPEC defaults, {} training seeds per reward and level, {} "
+                    "steps, trained at the level's speed; greedy evaluation.\n", a.variant, a.frame_stack,
+                    a.train_seeds, a.dqn_steps);
   md += fmt::format("- Orders: by mean steps, ties by mean |d| (per level); by area under mean normalised steps "
                     "over the levels, ties by mean |d| (ladders). τ is Kendall's τ-b between the two orders; the "
                     "95 % CI is a percentile bootstrap ({} resamples) over evaluation tracks and training seeds.\n",

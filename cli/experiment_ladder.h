@@ -24,6 +24,9 @@ struct LadderStudyArgs {
   std::int64_t dqn_steps = 200000;
   int train_seeds = 5;
   std::string variant = "steering";
+  // Observations stacked per network input (dqn frame_stack): 4 with variant "spec" is the
+  // paper-faithful agent (its 10-number state, from which the steering angle can be inferred).
+  int frame_stack = 1;
   // MCTS rollout policies to compare against the same agents; the first is the main one.
   std::vector<mcts::RolloutPolicy> rollouts = {mcts::RolloutPolicy::kRandom};
   int iterations = 200;

@@ -204,7 +204,7 @@ TEST(Cli, LadderStudyWritesTauPerLevelWithIntervalsForTheGivenSpecs) {
   const Output o = RunCli("experiment ranking-agreement --specs " + Specs() + "paper_r1.rwd " + Specs() +
                           "paper_r4.rwd " + own + " --ladder speed=10,30 --budget-ladder iterations=5,10 " +
                           "--dqn-checkpoints 1000,2000 --dqn-steps 2000 --train-seeds 2 --tracks 3 --iterations 8 " +
-                          "--max-steps 40 --bootstrap 100 --threads 2 --out-dir " + dir.string());
+                          "--max-steps 40 --bootstrap 100 --threads 2 --frame-stack 2 --out-dir " + dir.string());
   ASSERT_EQ(o.exit_code, 0) << o.out;
   std::ifstream in(dir / "results.json");
   ASSERT_TRUE(in.good());
@@ -227,6 +227,7 @@ TEST(Cli, LadderStudyWritesTauPerLevelWithIntervalsForTheGivenSpecs) {
     EXPECT_LE(l["tau_orders_ci95"][1].get<double>(), 1.0);
   }
   EXPECT_EQ(levels[1]["speed"], 30.0);
+  EXPECT_EQ(j["config"]["dqn_frame_stack"], 2);
   EXPECT_TRUE(j["speed_ladder"]["areas"].contains("tau_orders"));
   EXPECT_EQ(j["speed_ladder"]["mcts_ladder"]["axis"], "speed");
   EXPECT_EQ(j["budget_ladder"]["mcts_ladder"]["axis"], "iterations");
