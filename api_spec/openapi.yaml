@@ -887,6 +887,8 @@ paths:
       - {name: name, in: path, required: true, description: "The artifact's file name (ranking.csv, model.radqn, …).", schema: {type: string}}
     get:
       operationId: getJobArtifact
+      parameters:
+        - {name: Range, in: header, required: false, description: "One byte range (`bytes=START-END`) to resume a download; answered with 206 and Content-Range.", schema: {type: string}}
       summary: A job's artifact by file name, with its content type.
       security: []  # public: no token needed
       responses:
@@ -903,12 +905,19 @@ paths:
               schema: {type: string}
             application/octet-stream:
               schema: {type: string, format: binary}
+        '206':
+          description: "The requested byte range of the contents (Content-Range says which), with the artifact's own content type."
+          content:
+            application/octet-stream:
+              schema: {type: string, format: binary}
         '404': {$ref: '#/components/responses/NotFound'}
   /v1/artifacts/{id}:
     parameters:
       - {$ref: '#/components/parameters/Id'}
     get:
       operationId: getArtifact
+      parameters:
+        - {name: Range, in: header, required: false, description: "One byte range (`bytes=START-END`) to resume a download; answered with 206 and Content-Range.", schema: {type: string}}
       summary: An artifact's bytes with its content type.
       security: []  # public: no token needed
       responses:
@@ -923,6 +932,11 @@ paths:
               schema: {type: string}
             text/plain:
               schema: {type: string}
+            application/octet-stream:
+              schema: {type: string, format: binary}
+        '206':
+          description: "The requested byte range of the contents (Content-Range says which), with the artifact's own content type."
+          content:
             application/octet-stream:
               schema: {type: string, format: binary}
         '404': {$ref: '#/components/responses/NotFound'}

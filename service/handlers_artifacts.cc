@@ -25,18 +25,23 @@ HttpResponse ListArtifacts(ServiceContext& ctx, const HttpRequest& req) {
   return JsonResponse(200, {{"job_id", id}, {"artifacts", items}});
 }
 
-HttpResponse ServeArtifact(Result<ArtifactRecord> a) {
+// Streamed from the store a chunk at a time (a model or replay can be up to the 256 MiB
+// artifact cap; reading it whole per request would let a few downloads exhaust memory).
+HttpResponse ServeArtifact(Store& store, Result<ArtifactRecord> a) {
   if (!a) return ErrorResponse(a.error());
   HttpResponse r;
   r.content_type = a->content_type;
   r.SetHeader("Content-Disposition", "inline; filename=\"" + a->name + "\"");
   r.SetHeader("Cache-Control", "public, max-age=31536000, immutable");  // artifacts never change
-  r.body = std::move(a->data);
+  r.stream_size = a->size;
+  r.stream = [&store, id = a->id](std::int64_t offset, std::int64_t length) {
+    return store.ReadArtifactRange(id, offset, length);
+  };
   return r;
 }
 
 HttpResponse GetArtifact(ServiceContext& ctx, const HttpRequest& req) {
-  return ServeArtifact(ctx.store.GetArtifact(req.Param("id")));
+  return ServeArtifact(ctx.store, ctx.store.GetArtifactInfo(req.Param("id")));
 }
 
 // By file name within a job: /v1/jobs/{id}/artifacts/ranking.csv.
@@ -46,7 +51,7 @@ HttpResponse GetJobArtifact(ServiceContext& ctx, const HttpRequest& req) {
   auto list = ctx.store.ListArtifacts(id);
   if (!list) return ErrorResponse(list.error());
   for (const auto& a : *list) {
-    if (a.name == req.Param("name")) return ServeArtifact(ctx.store.GetArtifact(a.id));
+    if (a.name == req.Param("name")) return ServeArtifact(ctx.store, a);
   }
   return ErrorResponse(404, "not_found", "job '" + id + "' has no artifact named '" + std::string(req.Param("name")) + "'");
 }

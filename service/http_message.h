@@ -2,12 +2,16 @@
 // http_server.cc knows httplib). Header names are stored lower-case.
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
+
+#include "common/error.h"
 
 namespace ra::service {
 
@@ -34,6 +38,11 @@ struct HttpResponse {
   std::string content_type = "application/json";
   std::string body;
   std::vector<std::pair<std::string, std::string>> headers;
+  // A body sent a range at a time instead of `body` (artifacts): `stream(offset, length)`
+  // returns at most `length` bytes from `offset`; an error or no bytes ends the response
+  // early (the client sees a short body and a closed connection).
+  std::function<Result<std::string>(std::int64_t offset, std::int64_t length)> stream;
+  std::int64_t stream_size = 0;
 
   void SetHeader(std::string name, std::string value) {
     headers.emplace_back(std::move(name), std::move(value));

@@ -62,10 +62,34 @@ HttpRequest Convert(const httplib::Request& in) {
   return out;
 }
 
-void Apply(const HttpResponse& in, httplib::Response& out) {
-  out.status = in.status;
+// Chunk of a streamed body per write: memory per download stays this small whatever the
+// artifact's size.
+constexpr std::size_t kStreamChunkBytes = 256 * 1024;
+
+// Range requests: httplib slices any routed body by the request's Range header, keeping
+// our 200 — a `Range: bytes=0-5` on /healthz got 6 bytes of JSON as a complete answer. Only
+// streamed artifacts honour ranges (a status of -1 lets httplib answer 206 with
+// Content-Range, or 416); every other response ignores the header and is sent whole, as
+// RFC 9110 allows. httplib owns the request as a mutable local, so clearing its parsed
+// ranges here is defined.
+void Apply(const HttpResponse& in, const httplib::Request& req, httplib::Response& out) {
+  const bool ranged = in.stream && in.status == 200;
+  if (!ranged) const_cast<httplib::Request&>(req).ranges.clear();
+  out.status = ranged ? -1 : in.status;
   for (const auto& [name, value] : in.headers) out.set_header(name, value);
-  out.set_content(in.body, in.content_type);
+  if (!in.stream) {
+    out.set_content(in.body, in.content_type);
+    return;
+  }
+  out.set_header("Accept-Ranges", "bytes");
+  out.set_content_provider(
+      static_cast<std::size_t>(in.stream_size), in.content_type,
+      [stream = in.stream](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+        auto chunk = stream(static_cast<std::int64_t>(offset),
+                            static_cast<std::int64_t>(std::min(length, kStreamChunkBytes)));
+        if (!chunk || chunk->empty()) return false;  // httplib closes the connection
+        return sink.write(chunk->data(), chunk->size());
+      });
 }
 
 HttpResponse InternalError() {
@@ -133,7 +157,7 @@ HttpServer::HttpServer(HttpServerOptions options, HttpHandler handler)
 
   auto dispatch = [impl](const httplib::Request& req, httplib::Response& res) {
     HttpRequest ours = Convert(req);
-    Apply(impl->Handle(ours), res);
+    Apply(impl->Handle(ours), req, res);
   };
   // Bodies are read through a content reader, bounded by our limit whatever the framing
   // (chunked bodies have no Content-Length for httplib's own limit to see), and never
@@ -158,7 +182,7 @@ HttpServer::HttpServer(HttpServerOptions options, HttpHandler handler)
     } else {
       ours.body = std::move(body);
     }
-    Apply(impl->Handle(ours), res);
+    Apply(impl->Handle(ours), req, res);
   };
   const std::string any = ".*";
   s.Get(any, dispatch);
@@ -173,11 +197,11 @@ HttpServer::HttpServer(HttpServerOptions options, HttpHandler handler)
     if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
     HttpRequest ours = Convert(req);
     ours.adapter_status = res.status;
-    Apply(impl->Handle(ours), res);
+    Apply(impl->Handle(ours), req, res);
     return httplib::Server::HandlerResponse::Handled;
   }));
-  s.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
-    Apply(InternalError(), res);
+  s.set_exception_handler([](const httplib::Request& req, httplib::Response& res, std::exception_ptr) {
+    Apply(InternalError(), req, res);
   });
 }
 

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/check.h"
 #include "service/store/connection_pool.h"
 #include "service/store/ids.h"
 #include "service/store/migrations.h"
@@ -555,6 +556,45 @@ class SqliteStore final : public Store {
     a.data = q.Blob(7);
     q.Reset();
     return a;
+  }
+
+  Result<ArtifactRecord> GetArtifactInfo(std::string_view id) override {
+    auto c = pool_->Reader();
+    RA_TRY_STMT(q, *c, std::string("SELECT ") + kArtifactColumns + " FROM artifacts WHERE id = ?");
+    q.Bind(1, id);
+    auto row = q.Step();
+    if (!row) return std::unexpected(row.error());
+    if (!*row) return NotFound("artifact", id);
+    ArtifactRecord a = ReadArtifact(q);
+    q.Reset();
+    return a;
+  }
+
+  // Incremental blob I/O reads only the pages of the range; substr() would load the whole
+  // blob for every chunk.
+  Result<std::string> ReadArtifactRange(std::string_view id, std::int64_t offset, std::int64_t length) override {
+    RA_CHECK(offset >= 0 && length >= 0);
+    auto c = pool_->Reader();
+    RA_TRY_STMT(q, *c, "SELECT seq FROM artifacts WHERE id = ?");
+    q.Bind(1, id);
+    auto row = q.Step();
+    if (!row) return std::unexpected(row.error());
+    if (!*row) return NotFound("artifact", id);
+    const std::int64_t seq = q.Int(0);
+    q.Reset();
+    sqlite3_blob* blob = nullptr;
+    if (sqlite3_blob_open(c->handle(), "main", "artifacts", "data", seq, 0, &blob) != SQLITE_OK) {
+      sqlite3_blob_close(blob);
+      return std::unexpected(c->LastError("open artifact blob"));
+    }
+    const std::int64_t size = sqlite3_blob_bytes(blob);
+    const std::int64_t n = std::clamp<std::int64_t>(size - offset, 0, length);
+    std::string out(static_cast<std::size_t>(n), '\0');
+    const int rc = n == 0 ? SQLITE_OK
+                          : sqlite3_blob_read(blob, out.data(), static_cast<int>(n), static_cast<int>(offset));
+    sqlite3_blob_close(blob);
+    if (rc != SQLITE_OK) return std::unexpected(c->LastError("read artifact blob"));
+    return out;
   }
 
   Result<WebhookRecord> InsertWebhook(std::string_view job_id, std::string_view url) override {

@@ -71,6 +71,12 @@ class Store {
   // Artifacts (metadata only when listing).
   virtual Result<std::vector<ArtifactRecord>> ListArtifacts(std::string_view job_id) = 0;
   virtual Result<ArtifactRecord> GetArtifact(std::string_view id) = 0;
+  // Metadata without the bytes, and the bytes a range at a time: a response streams an
+  // artifact (up to its 256 MiB cap) without holding it whole in memory. A range past the
+  // end is short or empty.
+  virtual Result<ArtifactRecord> GetArtifactInfo(std::string_view id) = 0;
+  virtual Result<std::string> ReadArtifactRange(std::string_view id, std::int64_t offset,
+                                                std::int64_t length) = 0;
 
   // Webhook deliveries (an outbox: whichever process records a job's final state, the
   // server's dispatcher finds the due deliveries here, also after a restart).
