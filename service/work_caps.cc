@@ -24,11 +24,7 @@ Status InRange(double v, double lo, double hi, const std::string& field, const c
 
 }  // namespace
 
-double TrackPoints(const sim::EnvConfig& c) {
-  // Mirrors Track::Generate's length: 1.1 × the distance of max_steps plus the lookahead.
-  const double needed = 1.1 * c.speed * c.dt * c.max_steps + 8.0 * c.lookahead + 20.0;
-  return std::ceil(needed / c.sample_spacing) + 1;
-}
+double TrackPoints(const sim::EnvConfig& c) { return c.TrackSamples(); }
 
 Status CheckEnvSense(const sim::EnvConfig& env, const std::string& p, const JobLimits& limits) {
   const struct {

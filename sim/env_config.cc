@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "common/json_reader.h"
 
 namespace ra::sim {
@@ -55,9 +57,15 @@ Status EnvConfig::Validate() const {
     return FieldError(F("start_offset_max"), "must be < env.lane_half_width");
   }
   // The track must stay a manageable array: the longest episode's distance in samples.
-  const double length = speed * dt * max_steps * 1.1 + 8 * lookahead;
-  if (length / sample_spacing > 2.0e7) {
-    return FieldError(F("max_steps"), "speed*dt*max_steps gives a track too long to sample");
+  if (const double points = TrackSamples(); points > 2.0e7) {
+    const double length = TrackLength();
+    // Name the field that is out of line: a sub-centimetre spacing (the service's floor
+    // is 0.01 m) rather than the episode length that merely multiplies it.
+    const char* culprit = sample_spacing < 0.01 ? "sample_spacing" : "max_steps";
+    return FieldError(F(culprit), fmt::format("a track of {:.3g} m (speed*dt*max_steps, the lookahead, 20 m) sampled "
+                                              "every {:g} m needs {:.3g} points, over the limit of 2e7; raise "
+                                              "env.sample_spacing or lower env.max_steps or env.speed",
+                                              length, sample_spacing, points));
   }
   return {};
 }

@@ -2,6 +2,7 @@
 // results it produced; defaults are the SPEC's, units in the trailing comments.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 #include <nlohmann/json.hpp>
@@ -36,6 +37,12 @@ struct EnvConfig {
 
   // Every field checked; the error names the field ("env.speed: must be > 0").
   Status Validate() const;
+
+  // Centerline the generator lays for one track: 1.1 × the longest episode's distance,
+  // the preview, and 20 m of margin, sampled every sample_spacing. Validation and the
+  // service's memory caps check the same numbers the generator allocates.
+  double TrackLength() const { return 1.1 * speed * dt * max_steps + 8.0 * lookahead + 20.0; }
+  double TrackSamples() const { return std::ceil(TrackLength() / sample_spacing) + 1.0; }
 };
 
 inline constexpr int kMaxStepsCap = 100000;  // largest max_steps a config may ask for

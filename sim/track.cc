@@ -58,8 +58,7 @@ class CurvatureProfile {
 
 Track Track::Generate(std::uint64_t seed, const EnvConfig& c) {
   const double ds = c.sample_spacing;
-  const double needed = 1.1 * c.speed * c.dt * c.max_steps + 8.0 * c.lookahead + 20.0;
-  const auto samples = static_cast<std::size_t>(std::ceil(needed / ds)) + 1;
+  const auto samples = static_cast<std::size_t>(c.TrackSamples());
 
   Rng shape(MixSeed(seed, kShapeStream));
   CurvatureProfile profile(c, shape);

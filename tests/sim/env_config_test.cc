@@ -1,4 +1,5 @@
 #include "sim/env_config.h"
+#include "sim/track.h"
 
 #include <cmath>
 #include <limits>
@@ -49,6 +50,18 @@ TEST(EnvConfig, RejectsBadFieldsNamingThem) {
   ExpectRejected({{"speeed", 10}}, "env.speeed");
   ExpectRejected({{"speed", "fast"}}, "env.speed");
   ExpectRejected({{"max_steps", 1.5}}, "env.max_steps");
+}
+
+// A track too long to sample names the spacing when the spacing is absurd (issue 12's
+// 1e-9 m job), and the episode length otherwise.
+TEST(EnvConfig, TrackTooLongToSampleNamesTheFieldOutOfLine) {
+  ExpectRejected({{"sample_spacing", 1e-9}}, "env.sample_spacing");
+  ExpectRejected({{"speed", 1e-9}, {"lookahead", 1e-9}, {"sample_spacing", 1e-9}}, "env.sample_spacing");
+  // The check counts what Track::Generate allocates, its 20 m margin included.
+  const EnvConfig dflt;
+  EXPECT_EQ(Track::Generate(3, dflt).points().size(), static_cast<std::size_t>(dflt.TrackSamples()));
+  ExpectRejected({{"speed", 100}, {"max_steps", 100000}, {"sample_spacing", 0.01}}, "env.max_steps");
+  EXPECT_TRUE(EnvConfigFromJson({{"speed", 100}, {"max_steps", 100000}, {"sample_spacing", 1}}));
 }
 
 TEST(EnvConfig, RejectsNaN) {
