@@ -40,6 +40,8 @@ find_package(SQLite3 REQUIRED)
 find_package(OpenSSL REQUIRED)  # libcrypto: HMAC-SHA256 of webhook bodies (service/webhook_signature.cc)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+# The shared store and queue (service/store/postgres_*.cc): libpq from libpq-dev.
+pkg_check_modules(PQ REQUIRED IMPORTED_TARGET libpq)
 find_package(NLopt REQUIRED)
 find_package(ompl REQUIRED)
 

@@ -503,6 +503,31 @@ components:
           type: object
           description: Where jobs run (mode process or thread) and, for worker processes, each one's pid, state (running, idle, down), job and crash streak.
         auth: {type: boolean}
+    Worker:
+      type: object
+      required: [id, host, pid, state, concurrency, running, load, last_heartbeat]
+      properties:
+        id: {type: string, description: "Stable worker id (--worker-id; default <host>-<pid>)."}
+        host: {type: string}
+        pid: {type: integer}
+        state: {type: string, enum: [running, draining]}
+        concurrency: {type: integer, description: Jobs it runs at once.}
+        running: {type: integer, description: Jobs it runs now.}
+        load: {type: number, description: running / concurrency.}
+        load_avg_1m: {type: number, description: "The host's 1-minute load average."}
+        started_at: {type: string, format: date-time}
+        last_heartbeat: {type: string, format: date-time}
+        heartbeat_age_s: {type: number, description: "Seconds since the last heartbeat, by the store's clock."}
+    WorkerList:
+      type: object
+      required: [workers, count]
+      properties:
+        workers: {type: array, items: {$ref: '#/components/schemas/Worker'}}
+        count: {type: integer}
+        slots: {type: integer, description: Sum of the workers' concurrency.}
+        running: {type: integer}
+        live_within_s: {type: number}
+        store: {type: string, enum: [sqlite, postgresql]}
     Limits:
       type: object
       required: [jobs, http, queue]
@@ -571,7 +596,7 @@ paths:
           content:
             application/json:
               schema: {$ref: '#/components/schemas/Health'}
-              example: {status: ok, version: 0.1.0, store: {backend: sqlite, schema_version: 4, ok: true}, kinds: [gate, mpc, rank, train, tune], workers: 1, auth: false}
+              example: {status: ok, version: 0.1.0, store: {backend: sqlite, schema_version: 5, ok: true}, kinds: [gate, mpc, rank, train, tune], workers: 1, auth: false}
         '503': {$ref: '#/components/responses/Unavailable'}
   /v1/limits:
     get:
@@ -590,6 +615,24 @@ paths:
             application/json:
               schema: {$ref: '#/components/schemas/Limits'}
               example: {jobs: {tracks_count: 1000, rewards_per_job: 16, mcts_iterations: 20000, mcts_depth: 1000, env_max_steps: 10000, dqn_steps: 2000000, tune_budget: 500, sim_steps_per_job: 5.0e10, train_work_per_job: 2.0e12, track_points: 4000000, replay_bytes: 1073741824, artifact_bytes: 268435456}, http: {max_body_bytes: 1048576, max_head_bytes: 16384, max_headers: 100, head_timeout_s: 5, body_timeout_s: 30, max_json_depth: 64}, queue: {max_queued: 100, max_wait_s: 60}}
+  /v1/workers:
+    get:
+      operationId: listWorkers
+      summary: Live worker processes on any host (host, load, last heartbeat).
+      security: []  # public: no token needed
+      description: |
+        Every `rewardaudit worker` process — spawned by `serve --workers N` or started on
+        another host against the same PostgreSQL store (docs/scale-out.md) — renews its row
+        every heartbeat and removes it when it stops; rows not renewed within live_within_s
+        are left out. load is running / concurrency; load_avg_1m is the host's.
+      responses:
+        '200':
+          description: The live workers, by host.
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/WorkerList'}
+              example: {workers: [{id: node7-4711, host: node7, pid: 4711, state: running, concurrency: 2, running: 1, load: 0.5, load_avg_1m: 1.2, started_at: "2026-01-05T10:00:00.000Z", last_heartbeat: "2026-01-05T10:03:12.250Z", heartbeat_age_s: 0.4}], count: 1, slots: 2, running: 1, live_within_s: 10, store: postgresql}
+        '503': {$ref: '#/components/responses/Unavailable'}
   /metrics:
     get:
       operationId: metrics

@@ -25,3 +25,10 @@ if(TARGET rewardaudit)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/http_bench.sh $<TARGET_FILE:rewardaudit> 10 2 32
     DEPENDS rewardaudit USES_TERMINAL)
 endif()
+
+# Queue claim rate (tasks/s, p99 claim latency) with N concurrent claimers on a store:
+# bench/scale_out.sh runs it on a throw-away PostgreSQL cluster (docs/scale-out.md).
+add_executable(bench_claims bench_claims.cc)
+target_compile_options(bench_claims PRIVATE ${RA_WARNINGS})
+target_link_libraries(bench_claims PRIVATE ra_service)
+set_target_properties(bench_claims PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

@@ -95,10 +95,16 @@ int RunServe(const ServeArgs& a) {
   config.limits.max_train_work = a.max_train_work;
   config.limits.max_track_points = a.max_track_points;
 
+  if (a.workers == 0 && !service::IsPostgresUrl(a.db)) {
+    std::fprintf(stderr, "error: --workers 0 needs a shared store (--db postgresql://…): nothing would run the jobs\n");
+    return kExitUsage;
+  }
   auto svc = service::Service::Create(std::move(config));
   if (!svc) {
     std::fprintf(stderr, "error: %s\n", svc.error().message.c_str());
-    return kExitFailure;
+    // A --db that names no reachable store is a start-up (usage) error, like a bad flag.
+    const std::string& code = svc.error().code;
+    return code == "bad_store_url" || code == "store_unreachable" ? kExitUsage : kExitFailure;
   }
   auto port = (*svc)->Start();
   if (!port) {
@@ -119,13 +125,17 @@ int RunServe(const ServeArgs& a) {
 CommandRegistrar reg("serve", [](CLI::App& app, CliContext& ctx) {
   auto args = std::make_shared<ServeArgs>();
   CLI::App* sub = app.add_subcommand("serve", "Run the HTTP/JSON service (jobs, store, OpenAPI contract)");
-  sub->add_option("--db", args->db, "SQLite store file (created when missing)")->capture_default_str();
+  sub->add_option("--db", args->db,
+                  "Store: a SQLite file (created when missing) or a shared PostgreSQL database, "
+                  "postgresql://USER@HOST:PORT/DB")
+      ->capture_default_str();
   sub->add_option("--host", args->host, "Address to bind (loopback unless told otherwise)")->capture_default_str();
   sub->add_option("--port", args->port, "TCP port; 0 picks a free one and prints it")
       ->check(CLI::Range(0, 65535))
       ->capture_default_str();
-  sub->add_option("--workers", args->workers, "Worker processes (jobs run at once)")
-      ->check(CLI::Range(1, 64))
+  sub->add_option("--workers", args->workers,
+                  "Worker processes (jobs run at once); 0 with a PostgreSQL store: workers started elsewhere run them")
+      ->check(CLI::Range(0, 64))
       ->capture_default_str();
   sub->add_option("--isolation", args->isolation,
                   "process: jobs run in supervised worker processes; thread: inside the server (no crash containment)")

@@ -1,6 +1,6 @@
 // `rewardaudit worker`: one worker process (service/worker_process.h). `serve` starts
-// these itself (`--supervised`); started by hand it claims jobs from the given store
-// until SIGTERM or SIGINT, finishing the job it runs.
+// these itself (`--supervised`); started by hand — on any host, against a shared
+// PostgreSQL store — it claims jobs until SIGTERM or SIGINT, finishing the jobs it runs.
 #include <memory>
 #include <string>
 
@@ -9,6 +9,7 @@
 
 #include "cli/command_registry.h"
 #include "service/worker_process.h"
+#include "service/worker_registration.h"
 
 namespace ra::cli {
 namespace {
@@ -19,8 +20,18 @@ CommandRegistrar reg("worker", [](CLI::App& app, CliContext& ctx) {
   o->worker_id = "";
   auto level = std::make_shared<std::string>("info");
   CLI::App* sub = app.add_subcommand("worker", "Run jobs from the store (serve starts these itself)");
-  sub->add_option("--db", o->db_path, "Store the jobs are claimed from")->capture_default_str();
-  sub->add_option("--worker-id", o->worker_id, "Lease owner name (default: w<pid>)");
+  sub->add_option("--db", o->db_path, "Store the jobs are claimed from: a SQLite file or postgresql://USER@HOST:PORT/DB")
+      ->capture_default_str();
+  sub->add_option("--worker-id", o->worker_id,
+                  "Stable worker name, unique across hosts (default: <host>-<pid>); a worker restarted under the "
+                  "same name re-queues its previous incarnation's jobs at once");
+  sub->add_option("--concurrency", o->concurrency, "Jobs this worker runs at once")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  sub->add_option("--max-attempts", o->max_attempts,
+                  "Crashes (lapsed leases) before a job this worker finds abandoned fails for good")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
   sub->add_option("--lease", o->lease_s, "Lease length, s")->check(CLI::Range(0.5, 3600.0))->capture_default_str();
   sub->add_option("--heartbeat", o->heartbeat_s, "Lease renewal interval, s")
       ->check(CLI::Range(0.05, 600.0))
@@ -45,7 +56,7 @@ CommandRegistrar reg("worker", [](CLI::App& app, CliContext& ctx) {
     spdlog::set_pattern("ts=%Y-%m-%dT%H:%M:%S.%eZ level=%l %v", spdlog::pattern_time_type::utc);
     spdlog::set_level(spdlog::level::from_str(*level));
     spdlog::flush_on(spdlog::level::info);  // the supervisor reads our last lines after a crash
-    if (o->worker_id.empty()) o->worker_id = "w" + std::to_string(::getpid());
+    if (o->worker_id.empty()) o->worker_id = service::HostName() + "-" + std::to_string(::getpid());
     ctx.exit_code = service::RunWorkerProcess(*o);
   });
 });

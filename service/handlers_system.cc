@@ -1,4 +1,6 @@
-// GET /healthz and GET /metrics.
+// GET /healthz, /v1/limits, /v1/workers and /metrics.
+#include <algorithm>
+
 #include "service/api_error.h"
 #include "service/handlers.h"
 #include "service/work_caps.h"
@@ -33,6 +35,37 @@ void RegisterSystemRoutes(Router& router, ServiceContext& ctx) {
                            {"max_json_depth", 64}};
     nlohmann::json queue = {{"max_queued", c.max_queue}, {"max_wait_s", c.max_wait_s}};
     return JsonResponse(200, {{"jobs", jobs}, {"http", http}, {"queue", queue}});
+  });
+
+  // Live worker processes, on any host, as they last reported themselves: a worker whose
+  // row was not renewed within 3 heartbeats' worth of the lease is not listed.
+  router.Add("GET", "/v1/workers", [&ctx](const HttpRequest&) {
+    const double live_within_s = std::max(5.0, ctx.config.process.lease_s);
+    auto workers = ctx.store.ListWorkers(live_within_s);
+    if (!workers) return ErrorResponse(workers.error());
+    nlohmann::json list = nlohmann::json::array();
+    int slots = 0, running = 0;
+    for (const auto& w : *workers) {
+      slots += w.concurrency;
+      running += w.running;
+      list.push_back({{"id", w.id},
+                      {"host", w.host},
+                      {"pid", w.pid},
+                      {"state", w.state},
+                      {"concurrency", w.concurrency},
+                      {"running", w.running},
+                      {"load", w.concurrency > 0 ? static_cast<double>(w.running) / w.concurrency : 0.0},
+                      {"load_avg_1m", w.load_avg},
+                      {"started_at", w.started_at},
+                      {"last_heartbeat", w.heartbeat_at},
+                      {"heartbeat_age_s", w.heartbeat_age_s}});
+    }
+    return JsonResponse(200, {{"workers", list},
+                              {"count", list.size()},
+                              {"slots", slots},
+                              {"running", running},
+                              {"live_within_s", live_within_s},
+                              {"store", ctx.store.Backend()}});
   });
 
   router.Add("GET", "/metrics", [&ctx](const HttpRequest&) {

@@ -17,10 +17,14 @@ Result<std::unique_ptr<Service>> Service::Create(ServiceConfig config) {
                          "pass --token (or env RA_TOKEN), or bind 127.0.0.1");
   }
   std::unique_ptr<Service> s(new Service(std::move(config)));
-  auto lock = ServerLock::Acquire(s->config_.db_path);
-  if (!lock) return std::unexpected(lock.error());
-  s->lock_ = std::move(*lock);
-  auto store = OpenSqliteStore(s->config_.db_path, {.read_connections = 4});
+  // A SQLite file belongs to one server (start-up recovery assumes so); a PostgreSQL
+  // database is shared by design and its recovery touches only jobs with no live lease.
+  if (!IsPostgresUrl(s->config_.db_path)) {
+    auto lock = ServerLock::Acquire(s->config_.db_path);
+    if (!lock) return std::unexpected(lock.error());
+    s->lock_ = std::move(*lock);
+  }
+  auto store = OpenStore(s->config_.db_path, 4);
   if (!store) return std::unexpected(store.error());
   s->store_ = std::move(*store);
   // Jobs left running by a crash: run them again (results are deterministic).

@@ -11,6 +11,7 @@
 #include <memory>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -19,20 +20,41 @@
 #include "service/job_execution.h"
 #include "service/log_escape.h"
 #include "service/store/store.h"
+#include "service/worker_registration.h"
 
 namespace ra::service {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// What the command reader, the heartbeat and the job loop share.
+// One job slot: what runs there now.
+struct Slot {
+  std::string owner;                      // lease owner of this slot
+  std::string current;                    // the job running now
+  std::shared_ptr<ExecutionFlags> flags;  // its flags
+};
+
+// What the command reader, the signal thread, the heartbeats and the slots share.
 struct WorkerState {
   std::mutex mu;
   std::condition_variable cv;
   bool wake = false;
-  bool stop = false;
-  std::string current;                    // the job running now
-  std::shared_ptr<ExecutionFlags> flags;  // its flags
+  bool stop = false;     // no new claims (drain)
+  std::vector<Slot> slots;
+
+  int Running() const {
+    int n = 0;
+    for (const Slot& s : slots) n += !s.current.empty();
+    return n;
+  }
+  // Shutdown that cannot wait: running jobs go back to the queue.
+  void RequeueAll() {
+    for (Slot& s : slots) {
+      if (!s.flags) continue;
+      s.flags->requeue.store(true);
+      s.flags->cancel.store(true);
+    }
+  }
 };
 
 void ApplyMemoryLimit(std::int64_t mb) {
@@ -66,43 +88,51 @@ void ReadCommands(WorkerState& state) {
       const std::string cmd = buf.substr(0, nl);
       buf.erase(0, nl + 1);
       std::lock_guard lock(state.mu);
+      Slot& slot = state.slots.front();  // supervised workers have one slot
       if (cmd == "wake") {
         state.wake = true;
       } else if (cmd == "stop") {
         state.stop = true;
       } else if (cmd == "requeue") {
         state.stop = true;
-        if (state.flags) {
-          state.flags->requeue.store(true);
-          state.flags->cancel.store(true);
-        }
-      } else if (cmd.starts_with("cancel ") && state.flags && state.current == cmd.substr(7)) {
-        state.flags->cancel.store(true);
+        state.RequeueAll();
+      } else if (cmd.starts_with("cancel ") && slot.flags && slot.current == cmd.substr(7)) {
+        slot.flags->cancel.store(true);
       }
       state.cv.notify_all();
     }
   }
 }
 
-// Unsupervised: SIGTERM/SIGINT stop claiming; the running job finishes.
+// Unsupervised: the first SIGTERM/SIGINT drains (no new claims, running jobs finish); a
+// second one re-queues the running jobs so the process exits within seconds.
 void WaitForSignals(WorkerState& state, sigset_t signals) {
-  int sig = 0;
-  sigwait(&signals, &sig);
-  std::lock_guard lock(state.mu);
-  state.stop = true;
-  state.cv.notify_all();
+  for (int count = 0;; ++count) {
+    int sig = 0;
+    sigwait(&signals, &sig);
+    std::lock_guard lock(state.mu);
+    state.stop = true;
+    if (count == 0) {
+      spdlog::info("event=worker_draining running={} (signal again to re-queue them and exit)", state.Running());
+    } else {
+      spdlog::info("event=worker_requeueing running={}", state.Running());
+      state.RequeueAll();
+    }
+    state.cv.notify_all();
+  }
 }
 
 // Renews the lease every heartbeat until `done`; a lost lease or a requested cancel
-// sets the job's flags.
-void Heartbeat(Store& store, const WorkerProcessOptions& o, const std::string& job_id, ExecutionFlags& flags,
-               WorkerState& state, const bool& done) {
+// sets the job's flags. A failed renewal (database down) is retried at the next beat:
+// the lease is long enough to ride out a restart of the database.
+void Heartbeat(Store& store, const WorkerProcessOptions& o, const std::string& owner, const std::string& job_id,
+               ExecutionFlags& flags, WorkerState& state, const bool& done) {
   std::unique_lock lock(state.mu);
   while (!done) {
     state.cv.wait_for(lock, std::chrono::duration<double>(o.heartbeat_s), [&] { return done; });
     if (done) break;
     lock.unlock();
-    auto lease = store.RenewLease(job_id, o.worker_id, o.lease_s);
+    auto lease = store.RenewLease(job_id, owner, o.lease_s);
     lock.lock();
     if (!lease) {
       spdlog::warn("event=heartbeat_failed job={} error=\"{}\"", job_id, LogEscape(lease.error().message));
@@ -118,18 +148,21 @@ void Heartbeat(Store& store, const WorkerProcessOptions& o, const std::string& j
 }
 
 void RunOne(Store& store, const JobKindRegistry& kinds, JobEvents& events, const WorkerProcessOptions& o,
-            WorkerState& state, const JobRecord& job) {
+            WorkerState& state, std::size_t slot_index, const JobRecord& job) {
   auto flags = std::make_shared<ExecutionFlags>();
+  std::string owner;
   {
     std::lock_guard lock(state.mu);
-    state.current = job.id;
-    state.flags = flags;
+    Slot& slot = state.slots[slot_index];
+    owner = slot.owner;
+    slot.current = job.id;
+    slot.flags = flags;
     if (job.cancel_requested) flags->cancel.store(true);
   }
   Report(o.status_fd, "claim " + job.id + " " + job.kind);
-  spdlog::info("event=job_start job={} kind={} attempt={} worker={}", job.id, job.kind, job.attempts, o.worker_id);
+  spdlog::info("event=job_start job={} kind={} attempt={} worker={}", job.id, job.kind, job.attempts, owner);
   bool done = false;
-  std::thread beat([&] { Heartbeat(store, o, job.id, *flags, state, done); });
+  std::thread beat([&] { Heartbeat(store, o, owner, job.id, *flags, state, done); });
   const auto start = Clock::now();
   Result<JobOutput> output =
       ExecuteJob(job, kinds, store, events, {o.progress_interval_s, o.job_threads, o.max_artifact_bytes}, *flags);
@@ -143,9 +176,9 @@ void RunOne(Store& store, const JobKindRegistry& kinds, JobEvents& events, const
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   std::string line = fmt::format("end {} requeued 0 0", job.id);
   if (flags->lease_lost.load()) {
-    spdlog::warn("event=lease_lost job={} worker={} (another worker owns it now; result dropped)", job.id, o.worker_id);
+    spdlog::warn("event=lease_lost job={} worker={} (another worker owns it now; result dropped)", job.id, owner);
   } else {
-    const WrittenOutcome w = WriteJobOutcome(store, job, std::move(output), *flags, o.worker_id);
+    const WrittenOutcome w = WriteJobOutcome(store, job, std::move(output), *flags, owner);
     if (!w.requeued) {
       line = fmt::format("end {} {} {:.3f} {}", job.id, JobStateName(w.state), seconds, w.sim_steps);
       spdlog::info("event=job_end job={} kind={} state={} seconds={:.3f}{}", job.id, job.kind,
@@ -155,8 +188,34 @@ void RunOne(Store& store, const JobKindRegistry& kinds, JobEvents& events, const
   }
   Report(o.status_fd, line);
   std::lock_guard lock(state.mu);
-  state.current.clear();
-  state.flags.reset();
+  state.slots[slot_index].current.clear();
+  state.slots[slot_index].flags.reset();
+}
+
+// One slot's loop: claim, run, repeat until drained.
+void SlotLoop(Store& store, const JobKindRegistry& kinds, JobEvents& events, const WorkerProcessOptions& o,
+              WorkerState& state, std::size_t slot_index) {
+  std::string owner;
+  {
+    std::lock_guard lock(state.mu);
+    owner = state.slots[slot_index].owner;
+  }
+  for (;;) {
+    {
+      std::lock_guard lock(state.mu);
+      if (state.stop) break;
+      state.wake = false;
+    }
+    auto claimed = store.ClaimNextJob(LeaseRequest{owner, o.lease_s});
+    if (claimed && claimed->has_value()) {
+      RunOne(store, kinds, events, o, state, slot_index, **claimed);
+      continue;
+    }
+    if (!claimed) spdlog::error("event=claim_failed worker={} error=\"{}\"", owner, LogEscape(claimed.error().message));
+    std::unique_lock lock(state.mu);
+    // Poll now and then too: jobs may be queued by another process sharing the store.
+    state.cv.wait_for(lock, std::chrono::seconds(1), [&] { return state.stop || state.wake; });
+  }
 }
 
 }  // namespace
@@ -168,36 +227,47 @@ int RunWorkerProcess(const WorkerProcessOptions& o) {
   sigaddset(&signals, SIGINT);
   if (!o.supervised) pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   ApplyMemoryLimit(o.memory_limit_mb);
-  auto store = OpenSqliteStore(o.db_path, {.read_connections = 1});
+  const int concurrency = o.supervised ? 1 : std::max(1, o.concurrency);
+  // Per slot: its claims, its heartbeat and its progress writes; plus the registration.
+  auto store = OpenStore(o.db_path, 2 * concurrency + 1);
   if (!store) {
     spdlog::error("event=worker_store_failed error=\"{}\"", LogEscape(store.error().message));
-    return 1;
+    return 2;  // a start-up error: bad --db, or no database answers
   }
   JobKindRegistry kinds;
   RegisterBuiltinKinds(kinds);
   if (o.fault_injection) RegisterFaultKind(kinds);
   JobEvents events;  // nobody long-polls in a worker; the progress reporter bumps it
   WorkerState state;
+  for (int i = 0; i < concurrency; ++i) {
+    state.slots.push_back({concurrency == 1 ? o.worker_id : fmt::format("{}/{}", o.worker_id, i), "", nullptr});
+  }
   std::thread commands = o.supervised ? std::thread([&state] { ReadCommands(state); })
                                       : std::thread([&state, signals] { WaitForSignals(state, signals); });
   commands.detach();
-  spdlog::info("event=worker_start worker={} pid={}", o.worker_id, ::getpid());
-  for (;;) {
-    {
-      std::lock_guard lock(state.mu);
-      if (state.stop) break;
-      state.wake = false;
+  WorkerRegistration registration(**store, RegistrationOptions{o.worker_id, concurrency, o.heartbeat_s, o.lease_s,
+                                                               o.max_attempts, !o.supervised},
+                                  [&state] {
+                                    std::lock_guard lock(state.mu);
+                                    return std::make_pair(state.Running(), state.stop);
+                                  });
+  if (!o.supervised) {
+    // A restarted worker with a stable id takes its previous incarnation's jobs back to
+    // the queue now instead of after their leases lapse.
+    for (const Slot& s : state.slots) {
+      auto a = (*store)->AbandonLease(s.owner, "its worker restarted", o.max_attempts);
+      if (a && a->has_value()) spdlog::warn("event=job_reclaimed job={} owner={}", (*a)->job_id, s.owner);
     }
-    auto claimed = (*store)->ClaimNextJob(LeaseRequest{o.worker_id, o.lease_s});
-    if (claimed && claimed->has_value()) {
-      RunOne(**store, kinds, events, o, state, **claimed);
-      continue;
-    }
-    if (!claimed) spdlog::error("event=claim_failed worker={} error=\"{}\"", o.worker_id, LogEscape(claimed.error().message));
-    std::unique_lock lock(state.mu);
-    // Poll now and then too: jobs may be queued by another process sharing the store.
-    state.cv.wait_for(lock, std::chrono::seconds(1), [&] { return state.stop || state.wake; });
   }
+  registration.Start();
+  spdlog::info("event=worker_start worker={} pid={} concurrency={} backend={}", o.worker_id, ::getpid(), concurrency,
+               (*store)->Backend());
+  std::vector<std::thread> slots;
+  for (std::size_t i = 0; i < state.slots.size(); ++i) {
+    slots.emplace_back([&, i] { SlotLoop(**store, kinds, events, o, state, i); });
+  }
+  for (auto& t : slots) t.join();
+  registration.Stop();
   spdlog::info("event=worker_stop worker={}", o.worker_id);
   return 0;
 }

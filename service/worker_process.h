@@ -6,6 +6,13 @@
 // cancel <id>, stop, requeue), reports "claim <id>" / "end <id> <state> <s> <sim_steps>"
 // lines on `status_fd`, and exits when its supervisor goes away. It runs under an
 // address-space limit so a runaway allocation fails inside it, not on the machine.
+//
+// Unsupervised (started by hand, systemd, Slurm, Kubernetes; docs/scale-out.md) it runs
+// `concurrency` jobs at once, one lease owner per slot ("<id>/<slot>"), keeps its row in
+// the store's workers table fresh every heartbeat (/v1/workers), expires other workers'
+// lapsed leases (so lost jobs are re-queued even with no server running), retries the
+// store while the database is down, and drains on SIGTERM: no new claims, running jobs
+// finish; a second SIGTERM puts them back in the queue and exits.
 #pragma once
 
 #include <cstdint>
@@ -14,8 +21,10 @@
 namespace ra::service {
 
 struct WorkerProcessOptions {
-  std::string db_path;                // the store (SQLite file)
-  std::string worker_id;              // lease owner; unique per process
+  std::string db_path;                // the store (SQLite file or postgresql:// URL)
+  std::string worker_id;              // lease owner; unique per process (stable: see --worker-id)
+  int concurrency = 1;                // jobs at once (unsupervised only)
+  int max_attempts = 3;               // crashes before a job fails, when this worker expires leases
   double lease_s = 10;                // lease length, s
   double heartbeat_s = 1;             // renewal interval, s
   std::int64_t memory_limit_mb = 0;   // RLIMIT_AS; 0 = none

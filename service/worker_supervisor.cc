@@ -398,7 +398,8 @@ WorkerSupervisor::WorkerSupervisor(const ServiceConfig& config, Store& store, Me
     if (n > 0) impl_->binary.assign(path, static_cast<std::size_t>(n));
   }
   impl_->wake_fd = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
-  impl_->procs.resize(static_cast<std::size_t>(std::max(1, config.workers)));
+  // 0: a server on a shared store that only serves; workers elsewhere run the jobs.
+  impl_->procs.resize(static_cast<std::size_t>(std::max(0, config.workers)));
   for (std::size_t i = 0; i < impl_->procs.size(); ++i) impl_->procs[i].slot = static_cast<int>(i);
 }
 

@@ -12,7 +12,7 @@ function(ra_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(dir common reward sim mcts dqn solvers baselines gate plots service cli experiments e2e browser contract)
+foreach(dir common reward sim mcts dqn solvers baselines gate plots service store cli experiments e2e browser contract)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -8,7 +8,7 @@
 namespace ra::service {
 namespace {
 
-constexpr std::array<Migration, 4> kMigrations = {{
+constexpr std::array<Migration, 5> kMigrations = {{
     {1, "rewards, jobs, job_rewards, artifacts",
      R"sql(
 CREATE TABLE rewards (
@@ -93,6 +93,22 @@ ALTER TABLE jobs ADD COLUMN lease_expires_ms INTEGER;
 ALTER TABLE jobs ADD COLUMN crashes INTEGER NOT NULL DEFAULT 0;
 ALTER TABLE jobs ADD COLUMN last_error TEXT;
 CREATE INDEX jobs_lease ON jobs (state, lease_expires_ms);
+)sql"},
+    {5, "live workers (host, load, heartbeat) for /v1/workers",
+     R"sql(
+CREATE TABLE workers (
+  id            TEXT PRIMARY KEY,
+  host          TEXT NOT NULL,
+  pid           INTEGER NOT NULL,
+  concurrency   INTEGER NOT NULL,
+  running       INTEGER NOT NULL DEFAULT 0,
+  load_avg      REAL NOT NULL DEFAULT 0,
+  state         TEXT NOT NULL,
+  started_at    TEXT NOT NULL,
+  heartbeat_at  TEXT NOT NULL,
+  heartbeat_ms  INTEGER NOT NULL
+);
+CREATE INDEX workers_heartbeat ON workers (heartbeat_ms);
 )sql"},
 }};
 

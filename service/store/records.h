@@ -137,6 +137,20 @@ struct WebhookRecord {
   std::string delivered_at;        // empty unless delivered
 };
 
+// A worker process as it last reported itself (heartbeat); /v1/workers lists the live ones.
+struct WorkerRecord {
+  std::string id;            // stable worker id (--worker-id, default "<host>-<pid>")
+  std::string host;          // hostname it runs on
+  std::int64_t pid = 0;
+  int concurrency = 1;       // jobs it runs at once
+  int running = 0;           // jobs it runs now
+  double load_avg = 0;       // the host's 1-minute load average
+  std::string state = "running";  // running | draining
+  std::string started_at;    // RFC 3339 UTC
+  std::string heartbeat_at;  // RFC 3339 UTC, the last report
+  double heartbeat_age_s = 0;  // seconds since that report, by the store's clock
+};
+
 enum class CancelOutcome {
   kCancelled,  // it was queued: now cancelled
   kRequested,  // it is running: flagged; the worker stops it

@@ -15,6 +15,7 @@
 #include "service/store/migrations.h"
 #include "service/store/store.h"
 #include "service/store/sqlite_webhooks.h"
+#include "service/store/sqlite_workers.h"
 #include "service/store/time_util.h"
 
 namespace ra::service {
@@ -568,6 +569,12 @@ class SqliteStore final : public Store {
   }
   Result<std::vector<WebhookRecord>> ListWebhooks(std::string_view job_id) override {
     return sqlite::ListWebhooks(*pool_, job_id);
+  }
+
+  Status PutWorker(const WorkerRecord& worker) override { return sqlite::PutWorker(*pool_, worker); }
+  Status RemoveWorker(std::string_view id) override { return sqlite::RemoveWorker(*pool_, id); }
+  Result<std::vector<WorkerRecord>> ListWorkers(double live_within_s) override {
+    return sqlite::ListWorkers(*pool_, live_within_s);
   }
 
   Result<std::string> IntegrityCheck() override {

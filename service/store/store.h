@@ -18,7 +18,7 @@ class Store {
  public:
   virtual ~Store() = default;
 
-  virtual std::string Backend() const = 0;  // "sqlite"
+  virtual std::string Backend() const = 0;  // "sqlite" | "postgresql"
   virtual int SchemaVersion() const = 0;
   virtual Status Ping() = 0;                // a trivial read
 
@@ -81,6 +81,12 @@ class Store {
   virtual Status RecordWebhookAttempt(const WebhookRecord& hook) = 0;
   virtual Result<std::vector<WebhookRecord>> ListWebhooks(std::string_view job_id) = 0;
 
+  // Workers (migration 5): each worker process upserts its row every heartbeat and
+  // removes it when it stops; a row not renewed within `live_within_s` is not listed.
+  virtual Status PutWorker(const WorkerRecord& worker) = 0;
+  virtual Status RemoveWorker(std::string_view id) = 0;
+  virtual Result<std::vector<WorkerRecord>> ListWorkers(double live_within_s) = 0;
+
   // "ok" or the problems found.
   virtual Result<std::string> IntegrityCheck() = 0;
 };
@@ -94,5 +100,22 @@ struct SqliteOptions {
 // schema migrations. ":memory:" is not supported (the pool needs a shared file).
 Result<std::unique_ptr<Store>> OpenSqliteStore(const std::string& path,
                                                const SqliteOptions& options = {});
+
+struct PostgresOptions {
+  int connections = 4;  // pooled connections (each a server backend process)
+};
+
+// Connects to the PostgreSQL database at `url` (postgresql://USER@HOST:PORT/DB) and
+// applies the schema migrations. kInvalidArgument "bad_store_url" for a URL libpq cannot
+// read, kUnavailable "store_unreachable" when no server answers.
+Result<std::unique_ptr<Store>> OpenPostgresStore(const std::string& url, const PostgresOptions& options = {});
+
+// Whether `db` names a PostgreSQL database (postgresql:// or postgres://) rather than a
+// SQLite file.
+bool IsPostgresUrl(std::string_view db);
+
+// The store `db` names: a PostgreSQL URL or a SQLite file path. `connections` sizes the
+// pool (SQLite: read connections).
+Result<std::unique_ptr<Store>> OpenStore(const std::string& db, int connections);
 
 }  // namespace ra::service

@@ -7,3 +7,9 @@ set_tests_properties(e2e_curl_session PROPERTIES TIMEOUT 900)
 add_test(NAME e2e_ci_recipe
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_ci_recipe.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:rewardaudit>)
 set_tests_properties(e2e_ci_recipe PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+
+# Scale-out on PostgreSQL: its own throw-away cluster, a serving-only server, two workers,
+# one SIGKILLed mid-job, a database restart; the ranking equals the SQLite run's.
+add_test(NAME e2e_scale_out_pg
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scale_out_pg.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:rewardaudit>)
+set_tests_properties(e2e_scale_out_pg PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)

@@ -1,0 +1,134 @@
+#!/usr/bin/env bash
+# Scale-out end to end (docs/scale-out.md): one throw-away PostgreSQL cluster, one server
+# that only serves (--workers 0), two `rewardaudit worker` processes. A rank job of the
+# five paper rewards is claimed by one worker, which is SIGKILLed mid-job; the database
+# is restarted while the other worker runs the job again; the job completes, and its
+# ranking equals the one `serve --db x.db` (SQLite) gives for the same config.
+# Exit 77 (skipped) only when no PostgreSQL server binaries are installed.
+set -euo pipefail
+src=${1:?source dir}
+ra=${2:?rewardaudit binary}
+here="$(cd "$(dirname "$0")" && pwd)"
+. "$here/free_port.sh"
+work=$(mktemp -d /tmp/ra-scale-out.XXXXXX)
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done
+  bash "$src/tests/pg/pg_cluster.sh" stop "$work/pg" || true
+  rm -rf "$work"
+}
+trap cleanup EXIT
+fail() { echo "FAIL: $*" >&2; for f in "$work"/*.log; do echo "--- $f" >&2; tail -15 "$f" >&2; done; exit 1; }
+
+bash "$src/tests/pg/pg_cluster.sh" start "$work/pg"
+if [ ! -f "$work/pg/url" ]; then echo "skipped: $(cat "$work/pg/unavailable")"; exit 77; fi
+URL=$(cat "$work/pg/url")
+
+json() { python3 -c "import json,sys; d=json.load(sys.stdin); print(eval(sys.argv[1]))" "$1"; }
+
+# start_server DB LOGNAME EXTRA... : prints the API base URL once it answers.
+start_server() {
+  local db=$1 log=$2 port
+  shift 2
+  port=$(free_port)
+  "$ra" serve --db "$db" --port "$port" --lease 2 --heartbeat 0.25 --log-level info "$@" >"$work/$log.log" 2>&1 &
+  pids+=($!)
+  for _ in $(seq 150); do
+    curl -sf "http://127.0.0.1:$port/healthz" >/dev/null 2>&1 && { echo "http://127.0.0.1:$port"; return 0; }
+    sleep 0.1
+  done
+  fail "server on $db did not start"
+}
+
+# submit API: registers the paper rewards and submits the rank job; prints its id.
+submit() {
+  local api=$1 ids=""
+  for r in 1 2 3 4 5; do
+    local id
+    id=$(curl -sS --fail-with-body -H 'Content-Type: text/plain' --data-binary "@$src/reward/specs/paper_r$r.rwd" \
+      "$api/v1/rewards?name=paper_r$r" | json 'd["id"]')
+    ids="$ids${ids:+,}\"$id\""
+  done
+  curl -sS --fail-with-body "$api/v1/jobs" -H 'Content-Type: application/json' -d "{
+    \"kind\": \"rank\", \"rewards\": [$ids], \"tracks\": {\"seed\": 3, \"count\": 6},
+    \"mcts\": {\"iterations\": 40, \"depth\": 25}, \"env\": {\"max_steps\": 250}}" | json 'd["id"]'
+}
+
+# wait_final API ID: the job's JSON once final.
+wait_final() {
+  for _ in $(seq 20); do
+    local body
+    body=$(curl -sS "$1/v1/jobs/$2?wait=30")
+    case $(echo "$body" | json 'd["state"]') in succeeded|failed|cancelled) echo "$body"; return 0 ;; esac
+  done
+  fail "job $2 never finished"
+}
+
+# The ranking without timings: name, rank and every statistic but wall/cpu seconds.
+ranking() {
+  python3 -c '
+import json, sys
+d = json.load(sys.stdin)["result"]
+drop = ("wall_s", "cpu_s", "seconds", "episodes_per_s", "steps_per_s")
+rows = [{k: v for k, v in r.items() if not any(k.endswith(x) for x in drop)} for r in d["ranking"]]
+print(json.dumps(rows, sort_keys=True))'
+}
+
+API=$(start_server "$URL" server --workers 0)
+[ "$(curl -sS "$API/healthz" | json 'd["store"]["backend"]')" = postgresql ] || fail "healthz backend"
+for w in a b; do
+  "$ra" worker --db "$URL" --worker-id "w-$w" --lease 2 --heartbeat 0.25 --job-threads 1 >"$work/worker-$w.log" 2>&1 &
+  pids+=($!)
+done
+for _ in $(seq 100); do
+  [ "$(curl -sS "$API/v1/workers" | json 'd["count"]')" = 2 ] && break
+  sleep 0.1
+done
+[ "$(curl -sS "$API/v1/workers" | json 'd["count"]')" = 2 ] || fail "/v1/workers does not list both workers"
+
+JOB=$(submit "$API")
+echo "rank job $JOB"
+# Wait until a worker runs it and has made progress, then SIGKILL that worker.
+victim=""
+for _ in $(seq 300); do
+  victim=$(curl -sS "$API/v1/workers" | json '" ".join(str(w["pid"]) for w in d["workers"] if w["running"] > 0)')
+  progress=$(curl -sS "$API/v1/jobs/$JOB" | json 'd["progress"]')
+  if [ -n "$victim" ] && python3 -c "import sys; sys.exit(0 if float('$progress') > 0.05 else 1)"; then break; fi
+  sleep 0.1
+done
+[ -n "$victim" ] || fail "no worker ever ran the job"
+kill -9 "$victim"
+echo "SIGKILLed worker pid $victim at progress $progress"
+
+# The survivor re-claims it once the lease lapses; restart the database while it runs.
+for _ in $(seq 200); do
+  [ "$(curl -sS "$API/v1/jobs/$JOB" | json 'd["attempts"]')" = 2 ] && break
+  sleep 0.1
+done
+[ "$(curl -sS "$API/v1/jobs/$JOB" | json 'd["attempts"]')" = 2 ] || fail "the job was not re-claimed"
+bash "$src/tests/pg/pg_cluster.sh" restart "$work/pg"
+echo "database restarted during attempt 2"
+
+final=$(wait_final "$API" "$JOB")
+[ "$(echo "$final" | json 'd["state"]')" = succeeded ] || fail "job ended $(echo "$final" | json 'd["state"], d["error"]')"
+[ "$(echo "$final" | json 'd["crashes"]')" = 1 ] || fail "crashes != 1"
+[ "$(curl -sS "$API/v1/workers" | json 'd["count"]')" = 1 ] || fail "the killed worker is still listed"
+pg_ranking=$(echo "$final" | ranking)
+
+# The same config on the SQLite default.
+SQ=$(start_server "$work/x.db" sqlite)
+SJOB=$(submit "$SQ")
+sq_ranking=$(wait_final "$SQ" "$SJOB" | ranking)
+[ "$pg_ranking" = "$sq_ranking" ] || fail "rankings differ:
+postgresql: $pg_ranking
+sqlite:     $sq_ranking"
+echo "rankings equal: $(echo "$pg_ranking" | python3 -c 'import json,sys; print([r["name"] for r in json.load(sys.stdin)])')"
+
+# Graceful drain: SIGTERM, the idle worker leaves the list and exits 0.
+survivor=$(curl -sS "$API/v1/workers" | json 'd["workers"][0]["pid"]')
+kill -TERM "$survivor"
+for _ in $(seq 100); do kill -0 "$survivor" 2>/dev/null || break; sleep 0.1; done
+kill -0 "$survivor" 2>/dev/null && fail "worker did not exit on SIGTERM"
+wait "$survivor" || fail "worker exited non-zero after SIGTERM"
+[ "$(curl -sS "$API/v1/workers" | json 'd["count"]')" = 0 ] || fail "drained worker still listed"
+echo "PASS"

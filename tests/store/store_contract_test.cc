@@ -1,0 +1,358 @@
+// The store contract (service/store/store.h), the same cases against both backends:
+// SQLite on a temp file and PostgreSQL on a fresh database of the throw-away test
+// cluster. "Concurrent claimers" are separate Store objects — separate connections, as
+// separate worker processes would have.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <mutex>
+#include <set>
+#include <thread>
+#include <vector>
+
+#include "service/store/migrations.h"
+#include "service/store/store.h"
+#include "tests/service/test_util.h"
+#include "tests/store/pg_test_db.h"
+
+namespace ra::service {
+namespace {
+
+using testing::TempDir;
+
+class StoreContract : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    if (GetParam() == "postgresql") {
+      const testing::PgCluster cluster = testing::SharedPgCluster();
+      if (cluster.url.empty()) GTEST_SKIP() << "PostgreSQL store tests skipped: " << cluster.unavailable;
+      cluster_url_ = cluster.url;
+      std::string error;
+      auto db = testing::CreatePgDatabase(cluster_url_, &error);
+      ASSERT_TRUE(db) << error;
+      db_ = *db;
+    } else {
+      db_ = dir_.File("t.db");
+    }
+    store_ = Open();
+    ASSERT_TRUE(store_);
+  }
+  void TearDown() override {
+    store_.reset();
+    if (!cluster_url_.empty() && !db_.empty()) testing::DropPgDatabase(cluster_url_, db_);
+  }
+
+  // Another connection to the same store (another process, a restart).
+  std::unique_ptr<Store> Open(int connections = 2) {
+    auto s = OpenStore(db_, connections);
+    EXPECT_TRUE(s.has_value()) << (s ? "" : s.error().message);
+    return s ? std::move(*s) : nullptr;
+  }
+
+  static NewJob Job(std::string kind = "rank", std::string config = R"({"a":1})") {
+    static std::atomic<int> n{0};
+    return NewJob{"job_c" + std::to_string(++n), std::move(kind), std::move(config), "h1", {}};
+  }
+
+  TempDir dir_;
+  std::string cluster_url_, db_;
+  std::unique_ptr<Store> store_;
+};
+
+TEST_P(StoreContract, SchemaAtLatestVersionAndReopeningKeepsData) {
+  EXPECT_EQ(store_->SchemaVersion(), LatestSchemaVersion());
+  EXPECT_EQ(store_->Backend(), GetParam());
+  ASSERT_TRUE(store_->InsertJob(Job(), 10));
+  store_ = Open();  // migrations are not applied twice
+  EXPECT_EQ(store_->ListJobs({})->jobs.size(), 1u);
+  EXPECT_EQ(*store_->IntegrityCheck(), "ok");
+  EXPECT_TRUE(store_->Ping());
+}
+
+TEST_P(StoreContract, RewardsIdempotentByNameAndSourceConflictOtherwiseAndPaged) {
+  RewardRecord r{0, "", "r1", "1", "{}", "{}", ""};
+  auto a = store_->InsertReward(r);
+  ASSERT_TRUE(a);
+  EXPECT_TRUE(a->created);
+  EXPECT_TRUE(a->record.id.starts_with("rwd_"));
+  auto b = store_->InsertReward(r);
+  ASSERT_TRUE(b);
+  EXPECT_FALSE(b->created);
+  EXPECT_EQ(a->record.id, b->record.id);
+  r.source = "2";
+  auto c = store_->InsertReward(r);
+  ASSERT_FALSE(c);
+  EXPECT_EQ(c.error().code, "name_taken");
+  EXPECT_EQ(store_->GetReward("rwd_nope").error().kind, ErrorKind::kNotFound);
+  for (int i = 2; i <= 5; ++i) ASSERT_TRUE(store_->InsertReward({0, "", "r" + std::to_string(i), "1", "{}", "{}", ""}));
+  std::vector<std::string> names;
+  std::int64_t after = 0;
+  for (;;) {
+    auto page = store_->ListRewards(2, after);
+    ASSERT_TRUE(page);
+    for (const auto& rw : page->rewards) names.push_back(rw.name);
+    if (page->next_after_seq == 0) break;
+    after = page->next_after_seq;
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"r1", "r2", "r3", "r4", "r5"}));
+}
+
+TEST_P(StoreContract, RewardInUseByActiveJobCannotBeDeleted) {
+  auto r = store_->InsertReward({0, "", "r1", "1", "{}", "{}", ""});
+  ASSERT_TRUE(r);
+  NewJob j = Job();
+  j.reward_ids = {r->record.id};
+  ASSERT_TRUE(store_->InsertJob(j, 10));
+  EXPECT_EQ(store_->DeleteReward(r->record.id).error().code, "reward_in_use");
+  ASSERT_TRUE(store_->CancelJob(j.id));
+  EXPECT_TRUE(store_->DeleteReward(r->record.id));
+  EXPECT_EQ(store_->DeleteReward(r->record.id).error().kind, ErrorKind::kNotFound);
+}
+
+TEST_P(StoreContract, QueueLimitIsEnforcedAtInsert) {
+  ASSERT_TRUE(store_->InsertJob(Job(), 2));
+  ASSERT_TRUE(store_->InsertJob(Job(), 2));
+  auto third = store_->InsertJob(Job(), 2);
+  ASSERT_FALSE(third);
+  EXPECT_EQ(third.error().code, "queue_full");
+  EXPECT_EQ(*store_->CountQueued(), 2);
+}
+
+TEST_P(StoreContract, ClaimIsFifoFinishWritesArtifactsAndTheCacheFindsIt) {
+  auto first = store_->InsertJob(Job(), 10);
+  auto second = store_->InsertJob(Job(), 10);
+  ASSERT_TRUE(first && second);
+  auto claimed = store_->ClaimNextJob();
+  ASSERT_TRUE(claimed && claimed->has_value());
+  EXPECT_EQ((*claimed)->id, first->id);
+  EXPECT_EQ((*claimed)->state, JobState::kRunning);
+  EXPECT_EQ((*claimed)->attempts, 1);
+  EXPECT_FALSE((*claimed)->started_at.empty());
+  // Progress and ETA keep double precision (PostgreSQL's REAL would not).
+  ASSERT_FALSE(*store_->UpdateProgress(first->id, 0.123456789012345, 3.25));
+  EXPECT_DOUBLE_EQ(store_->GetJob(first->id)->progress, 0.123456789012345);
+  EXPECT_EQ(store_->GetJob(first->id)->eta_s, 3.25);
+  JobOutcome out{JobState::kSucceeded, R"({"ok":true})", "", {}, ""};
+  const std::string bytes("x,y\n\0\xff\x01" "2\n", 9);  // arbitrary bytes survive as they are
+  out.artifacts.push_back({"", "", "a.bin", "model", "application/octet-stream", 0, "", bytes});
+  ASSERT_TRUE(store_->FinishJob(first->id, out));
+  auto done = store_->GetJob(first->id);
+  EXPECT_EQ(done->state, JobState::kSucceeded);
+  EXPECT_EQ(done->progress, 1.0);
+  EXPECT_EQ(done->result_json, R"({"ok":true})");
+  EXPECT_FALSE(done->finished_at.empty());
+  auto arts = store_->ListArtifacts(first->id);
+  ASSERT_TRUE(arts);
+  ASSERT_EQ(arts->size(), 1u);
+  EXPECT_TRUE((*arts)[0].data.empty());
+  auto art = store_->GetArtifact((*arts)[0].id);
+  ASSERT_TRUE(art);
+  EXPECT_EQ(art->data, bytes);
+  EXPECT_EQ(art->size, 9);
+  EXPECT_EQ(store_->GetArtifact("art_nope").error().kind, ErrorKind::kNotFound);
+  EXPECT_EQ(store_->FinishJob(first->id, out).error().code, "job_not_running");
+  auto found = store_->FindSucceeded("rank", "h1", R"({"a":1})");
+  ASSERT_TRUE(found && found->has_value());
+  EXPECT_EQ((*found)->id, first->id);
+  EXPECT_FALSE(store_->FindSucceeded("rank", "h1", R"({"a":2})")->has_value());
+  EXPECT_FALSE(store_->FindSucceeded("train", "h1", R"({"a":1})")->has_value());
+}
+
+TEST_P(StoreContract, EightConcurrentClaimersNeverShareAJob) {
+  constexpr int kJobs = 240, kClaimers = 8;
+  for (int i = 0; i < kJobs; ++i) ASSERT_TRUE(store_->InsertJob(Job(), 1000));
+  std::vector<std::unique_ptr<Store>> claimers;
+  for (int t = 0; t < kClaimers; ++t) claimers.push_back(Open(1));
+  std::mutex mu;
+  std::vector<std::string> ids;
+  std::vector<int> per_claimer(kClaimers, 0);
+  std::atomic<int> errors{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kClaimers; ++t) {
+    threads.emplace_back([&, t] {
+      const LeaseRequest lease{"w" + std::to_string(t), 30};
+      for (;;) {
+        auto c = claimers[static_cast<std::size_t>(t)]->ClaimNextJob(lease);
+        if (!c) {
+          ++errors;
+          continue;  // SQLite: a busy writer past the timeout; PostgreSQL: never expected
+        }
+        if (!c->has_value()) return;
+        EXPECT_EQ((*c)->lease_owner, lease.owner);
+        std::lock_guard lock(mu);
+        ids.push_back((*c)->id);
+        ++per_claimer[static_cast<std::size_t>(t)];
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(errors.load(), 0);
+  EXPECT_EQ(ids.size(), static_cast<std::size_t>(kJobs));
+  EXPECT_EQ(std::set<std::string>(ids.begin(), ids.end()).size(), ids.size());
+  JobFilter running;
+  running.state = JobState::kRunning;
+  running.limit = 1000;
+  EXPECT_EQ(store_->ListJobs(running)->jobs.size(), static_cast<std::size_t>(kJobs));
+}
+
+TEST_P(StoreContract, ALapsedLeaseIsRequeuedAndItsOldOwnerFencedOut) {
+  auto job = store_->InsertJob(Job(), 10);
+  ASSERT_TRUE(job);
+  auto claimed = store_->ClaimNextJob(LeaseRequest{"w-old", 0.3});
+  ASSERT_TRUE(claimed && claimed->has_value());
+  auto renewed = store_->RenewLease(job->id, "w-old", 0.3);
+  ASSERT_TRUE(renewed);
+  EXPECT_TRUE(renewed->held);
+  EXPECT_FALSE(store_->RenewLease(job->id, "w-other", 0.3)->held);
+  EXPECT_TRUE(store_->ExpireLeases(3)->empty());  // not lapsed yet
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  auto expired = store_->ExpireLeases(3);
+  ASSERT_TRUE(expired);
+  ASSERT_EQ(expired->size(), 1u);
+  EXPECT_EQ((*expired)[0].job_id, job->id);
+  EXPECT_EQ((*expired)[0].owner, "w-old");
+  EXPECT_EQ((*expired)[0].state, JobState::kQueued);
+  EXPECT_EQ((*expired)[0].crashes, 1);
+  auto again = store_->ClaimNextJob(LeaseRequest{"w-new", 30});
+  ASSERT_TRUE(again && again->has_value());
+  EXPECT_EQ((*again)->attempts, 2);
+  EXPECT_EQ((*again)->crashes, 1);
+  // The old owner wakes up: its heartbeat and its result are refused.
+  EXPECT_FALSE(store_->RenewLease(job->id, "w-old", 30)->held);
+  JobOutcome stale{JobState::kSucceeded, R"({"stale":true})", "", {}, "w-old"};
+  EXPECT_EQ(store_->FinishJob(job->id, stale).error().code, "job_not_running");
+  JobOutcome fresh{JobState::kSucceeded, R"({"fresh":true})", "", {}, "w-new"};
+  ASSERT_TRUE(store_->FinishJob(job->id, fresh));
+  EXPECT_EQ(store_->GetJob(job->id)->result_json, R"({"fresh":true})");
+}
+
+TEST_P(StoreContract, AttemptsRunOutAfterMaxCrashes) {
+  auto job = store_->InsertJob(Job(), 10);
+  ASSERT_TRUE(job);
+  ASSERT_TRUE(store_->ClaimNextJob(LeaseRequest{"w1", 30})->has_value());
+  auto first = store_->AbandonLease("w1", "SIGKILL", 2);
+  ASSERT_TRUE(first && first->has_value());
+  EXPECT_EQ((*first)->state, JobState::kQueued);
+  EXPECT_FALSE(store_->AbandonLease("w1", "SIGKILL", 2)->has_value());  // nothing held any more
+  ASSERT_TRUE(store_->ClaimNextJob(LeaseRequest{"w2", 30})->has_value());
+  auto second = store_->AbandonLease("w2", "SIGSEGV", 2);
+  ASSERT_TRUE(second && second->has_value());
+  EXPECT_EQ((*second)->state, JobState::kFailed);
+  auto failed = store_->GetJob(job->id);
+  EXPECT_EQ(failed->state, JobState::kFailed);
+  EXPECT_EQ(failed->attempts, 2);
+  EXPECT_EQ(failed->crashes, 2);
+  EXPECT_NE(failed->error_json.find("crashed 2 times: SIGSEGV"), std::string::npos) << failed->error_json;
+  EXPECT_FALSE(store_->ClaimNextJob()->has_value());
+}
+
+TEST_P(StoreContract, CancelQueuedRunningAndFinished) {
+  auto a = store_->InsertJob(Job(), 10);
+  auto b = store_->InsertJob(Job(), 10);
+  ASSERT_TRUE(a && b);
+  ASSERT_TRUE(store_->ClaimNextJob(LeaseRequest{"w", 30})->has_value());  // a runs
+  EXPECT_EQ(*store_->CancelJob(b->id), CancelOutcome::kCancelled);
+  EXPECT_EQ(store_->GetJob(b->id)->state, JobState::kCancelled);
+  EXPECT_EQ(*store_->CancelJob(a->id), CancelOutcome::kRequested);
+  EXPECT_TRUE(*store_->UpdateProgress(a->id, 0.1, std::nullopt));  // the worker learns of it
+  EXPECT_TRUE(store_->RenewLease(a->id, "w", 30)->cancel_requested);
+  EXPECT_EQ(store_->CancelJob(b->id).error().code, "job_finished");
+  EXPECT_EQ(store_->CancelJob("job_missing").error().kind, ErrorKind::kNotFound);
+}
+
+TEST_P(StoreContract, RestartRecoversUnleasedRunningJobsAndRequeueIsNotACrash) {
+  const std::string running = store_->InsertJob(Job(), 10)->id;
+  const std::string cancelled = store_->InsertJob(Job(), 10)->id;
+  const std::string requeued = store_->InsertJob(Job(), 10)->id;
+  ASSERT_TRUE(store_->ClaimNextJob()->has_value());
+  ASSERT_TRUE(store_->ClaimNextJob()->has_value());
+  ASSERT_TRUE(store_->ClaimNextJob()->has_value());
+  ASSERT_TRUE(store_->CancelJob(cancelled));
+  ASSERT_TRUE(store_->RequeueJob(requeued));  // graceful shutdown
+  store_ = Open();  // "crash" and restart
+  auto n = store_->RecoverAbandoned();
+  ASSERT_TRUE(n);
+  EXPECT_EQ(*n, 1);
+  EXPECT_EQ(store_->GetJob(running)->state, JobState::kQueued);
+  EXPECT_EQ(store_->GetJob(running)->crashes, 1);
+  EXPECT_EQ(store_->GetJob(cancelled)->state, JobState::kCancelled);
+  EXPECT_EQ(store_->GetJob(requeued)->crashes, 0);
+  auto reclaimed = store_->ClaimNextJob();
+  ASSERT_TRUE(reclaimed && reclaimed->has_value());
+  EXPECT_EQ((*reclaimed)->id, running);  // FIFO by insertion, not by requeue time
+  EXPECT_EQ((*reclaimed)->attempts, 2);
+}
+
+TEST_P(StoreContract, ListJobsNewestFirstWithFiltersAndPages) {
+  std::vector<std::string> inserted;
+  for (int i = 0; i < 5; ++i) inserted.push_back(store_->InsertJob(Job("rank"), 100)->id);
+  for (int i = 0; i < 3; ++i) inserted.push_back(store_->InsertJob(Job("mpc"), 100)->id);
+  JobFilter f;
+  f.limit = 3;
+  std::vector<std::string> seen;
+  for (;;) {
+    auto page = store_->ListJobs(f);
+    ASSERT_TRUE(page);
+    for (auto& j : page->jobs) seen.push_back(j.id);
+    if (page->next_before_seq == 0) break;
+    f.before_seq = page->next_before_seq;
+  }
+  EXPECT_EQ(seen, std::vector<std::string>(inserted.rbegin(), inserted.rend()));
+  JobFilter mpc;
+  mpc.kind = "mpc";
+  EXPECT_EQ(store_->ListJobs(mpc)->jobs.size(), 3u);
+  JobFilter queued;
+  queued.state = JobState::kQueued;
+  queued.kind = "rank";
+  EXPECT_EQ(store_->ListJobs(queued)->jobs.size(), 5u);
+  EXPECT_EQ(store_->CountJobs()->size(), 2u);
+  EXPECT_EQ(*store_->CountQueued(), 8);
+}
+
+TEST_P(StoreContract, WebhooksAreDueOnlyOnceTheJobIsFinal) {
+  auto job = store_->InsertJob(Job(), 10);
+  ASSERT_TRUE(job);
+  auto hook = store_->InsertWebhook(job->id, "http://127.0.0.1:9/h");
+  ASSERT_TRUE(hook);
+  EXPECT_TRUE(store_->DueWebhooks(1LL << 60, 10)->empty());
+  ASSERT_TRUE(store_->CancelJob(job->id));
+  auto due = store_->DueWebhooks(1LL << 60, 10);
+  ASSERT_EQ(due->size(), 1u);
+  WebhookRecord w = (*due)[0];
+  w.attempts = 1;
+  w.last_status = 200;
+  w.state = "delivered";
+  ASSERT_TRUE(store_->RecordWebhookAttempt(w));
+  auto listed = store_->ListWebhooks(job->id);
+  ASSERT_EQ(listed->size(), 1u);
+  EXPECT_EQ((*listed)[0].state, "delivered");
+  EXPECT_FALSE((*listed)[0].delivered_at.empty());
+  EXPECT_TRUE(store_->DueWebhooks(1LL << 60, 10)->empty());
+}
+
+TEST_P(StoreContract, WorkersAreListedWhileTheirHeartbeatIsFresh) {
+  WorkerRecord w{"host-a-1", "host-a", 1, 2, 1, 0.5, "running", "2026-01-01T00:00:00.000Z", "", 0};
+  ASSERT_TRUE(store_->PutWorker(w));
+  w.running = 2;
+  w.state = "draining";
+  ASSERT_TRUE(store_->PutWorker(w));  // upsert, not a second row
+  ASSERT_TRUE(store_->PutWorker({"host-b-7", "host-b", 7, 1, 0, 0, "running", "2026-01-01T00:00:00.000Z", "", 0}));
+  auto live = store_->ListWorkers(10);
+  ASSERT_TRUE(live);
+  ASSERT_EQ(live->size(), 2u);
+  EXPECT_EQ((*live)[0].id, "host-a-1");
+  EXPECT_EQ((*live)[0].running, 2);
+  EXPECT_EQ((*live)[0].state, "draining");
+  EXPECT_FALSE((*live)[0].heartbeat_at.empty());
+  EXPECT_LT((*live)[0].heartbeat_age_s, 5);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_TRUE(store_->ListWorkers(0.1)->empty());  // stale by a 0.1 s window
+  ASSERT_TRUE(store_->RemoveWorker("host-a-1"));
+  EXPECT_EQ(store_->ListWorkers(10)->size(), 1u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, StoreContract, ::testing::Values("sqlite", "postgresql"),
+                         [](const auto& info) { return info.param; });
+
+}  // namespace
+}  // namespace ra::service
