@@ -50,8 +50,8 @@ submit() {
     ids="$ids${ids:+,}\"$id\""
   done
   curl -sS --fail-with-body "$api/v1/jobs" -H 'Content-Type: application/json' -d "{
-    \"kind\": \"rank\", \"rewards\": [$ids], \"tracks\": {\"seed\": 3, \"count\": 6},
-    \"mcts\": {\"iterations\": 40, \"depth\": 25}, \"env\": {\"max_steps\": 250}}" | json 'd["id"]'
+    \"kind\": \"rank\", \"rewards\": [$ids], \"tracks\": {\"seed\": 3, \"count\": 16},
+    \"mcts\": {\"iterations\": 200, \"depth\": 25}, \"env\": {\"max_steps\": 300}}" | json 'd["id"]'
 }
 
 # wait_final API ID: the job's JSON once final.
@@ -77,7 +77,7 @@ print(json.dumps(rows, sort_keys=True))'
 API=$(start_server "$URL" server --workers 0)
 [ "$(curl -sS "$API/healthz" | json 'd["store"]["backend"]')" = postgresql ] || fail "healthz backend"
 for w in a b; do
-  "$ra" worker --db "$URL" --worker-id "w-$w" --lease 2 --heartbeat 0.25 --job-threads 1 >"$work/worker-$w.log" 2>&1 &
+  "$ra" worker --db "$URL" --worker-id "w-$w" --lease 5 --heartbeat 0.25 --job-threads 1 >"$work/worker-$w.log" 2>&1 &
   pids+=($!)
 done
 for _ in $(seq 100); do
