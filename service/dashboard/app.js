@@ -308,8 +308,22 @@
       (count('down') ? `, ${count('down')} restarting` : '') + (crashing ? ` · ${crashing} crashed recently` : '');
   }
 
+  // "· 3 live worker processes on 2 hosts" from /v1/workers: every worker sharing the
+  // store, on any host (docs/scale-out.md); the tooltip lists host, load and heartbeat.
+  function showLiveWorkers(list) {
+    const el = $('live-workers');
+    const workers = (list && list.workers) || [];
+    if (!workers.length) { el.textContent = ''; el.title = ''; return; }
+    const hosts = new Set(workers.map((w) => w.host)).size;
+    el.textContent = ` · ${workers.length} live worker process${workers.length === 1 ? '' : 'es'} on ` +
+      `${hosts} host${hosts === 1 ? '' : 's'}, ${list.running}/${list.slots} slots busy`;
+    el.title = workers.map((w) => `${w.id} on ${w.host}: ${w.running}/${w.concurrency} running, ` +
+      `load avg ${fixed(w.load_avg_1m, 2)}, heartbeat ${fixed(w.heartbeat_age_s, 1)} s ago${w.state === 'draining' ? ', draining' : ''}`).join('\n');
+  }
+
   async function refreshJobs() {
     api('GET', '/healthz').then((r) => showWorkers(r.data), () => {});
+    api('GET', '/v1/workers').then((r) => showLiveWorkers(r.data), () => {});
     const { data } = await api('GET', jobsQuery());
     const jobs = (data && data.jobs) || [];
     const body = $('jobs-body');

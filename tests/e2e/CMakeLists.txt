@@ -13,3 +13,9 @@ set_tests_properties(e2e_ci_recipe PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 add_test(NAME e2e_scale_out_pg
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scale_out_pg.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:rewardaudit>)
 set_tests_properties(e2e_scale_out_pg PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+
+# `worker --concurrency 2` and SIGTERM drain / second-SIGTERM requeue on the shared cluster.
+add_test(NAME e2e_worker_drain_pg
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/worker_drain_pg.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:rewardaudit>
+          ${PROJECT_BINARY_DIR}/pg-test)
+set_tests_properties(e2e_worker_drain_pg PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 FIXTURES_REQUIRED pg)

@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# Scale-out figures (docs/scale-out.md), on a throw-away PostgreSQL cluster:
+#  1. throughput: the same batch of rank jobs (five paper rewards, distinct seeds) run by
+#     1 and then by 2 `rewardaudit worker` processes (one job thread each); prints the wall
+#     time, jobs/s, the CPU seconds the jobs report and the ratio 2-vs-1;
+#  2. queue claim rate: bench_claims with 64 concurrent claimers (tasks/s, p99 latency).
+#
+#   bench/scale_out.sh [BINARY] [JOBS] [CLAIMERS] [TASKS]
+#   defaults:           build/rewardaudit  4  64  20000
+# Set RA_PG_FSYNC=on for a durable cluster (the default here, unlike the tests).
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(dirname "$here")
+ra=${1:-$root/build/rewardaudit}
+jobs=${2:-4}
+claimers=${3:-64}
+tasks=${4:-20000}
+export RA_PG_FSYNC=${RA_PG_FSYNC:-on}
+. "$root/tests/e2e/free_port.sh"
+work=$(mktemp -d /tmp/ra-bench.XXXXXX)
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done
+  bash "$root/tests/pg/pg_cluster.sh" stop "$work/pg" || true
+  rm -rf "$work"
+}
+trap cleanup EXIT
+bash "$root/tests/pg/pg_cluster.sh" start "$work/pg"
+[ -f "$work/pg/url" ] || { echo "no PostgreSQL: $(cat "$work/pg/unavailable")"; exit 1; }
+base=$(cat "$work/pg/url")
+admin=${base%/*}/postgres
+json() { python3 -c "import json,sys; d=json.load(sys.stdin); print(eval(sys.argv[1]))" "$1"; }
+psql_bin=$(. "$work/pg/cluster.env"; echo "$bin/psql")
+
+# run_batch N: wall seconds and summed candidate CPU-s for $jobs rank jobs on N workers.
+run_batch() {
+  local n=$1 db="bench_w$1"
+  "$psql_bin" -X -q "$admin" -c "CREATE DATABASE $db" >/dev/null
+  local url=${base%/*}/$db port
+  port=$(free_port)
+  "$ra" serve --db "$url" --workers 0 --port "$port" --log-level warn >"$work/serve$n.log" 2>&1 &
+  local server=$!
+  pids+=($server)
+  until curl -sf "http://127.0.0.1:$port/healthz" >/dev/null 2>&1; do sleep 0.1; done
+  local api="http://127.0.0.1:$port" ids=""
+  for r in 1 2 3 4 5; do
+    ids="$ids${ids:+,}\"$(curl -sS -H 'Content-Type: text/plain' --data-binary "@$root/reward/specs/paper_r$r.rwd" \
+      "$api/v1/rewards?name=paper_r$r" | json 'd["id"]')\""
+  done
+  local list=()
+  for j in $(seq "$jobs"); do
+    list+=("$(curl -sS "$api/v1/jobs" -H 'Content-Type: application/json' -d "{\"kind\": \"rank\",
+      \"rewards\": [$ids], \"tracks\": {\"seed\": $((j * 100)), \"count\": 10},
+      \"mcts\": {\"iterations\": 200, \"depth\": 25}, \"env\": {\"max_steps\": 300}, \"references\": false}" | json 'd["id"]')")
+  done
+  local start end workers=()
+  start=$(date +%s.%N)
+  for w in $(seq "$n"); do
+    "$ra" worker --db "$url" --worker-id "bench-$w" --job-threads 1 --log-level warn >"$work/worker$n-$w.log" 2>&1 &
+    workers+=($!)
+    pids+=($!)
+  done
+  local cpu=0
+  for id in "${list[@]}"; do
+    local body=""
+    until [ "$(echo "$body" | json 'd.get("state")' 2>/dev/null)" = succeeded ]; do
+      body=$(curl -sS "$api/v1/jobs/$id?wait=30")
+      case $(echo "$body" | json 'd["state"]') in failed|cancelled) echo "job $id failed: $body" >&2; exit 1 ;; esac
+    done
+    cpu=$(python3 -c "print($cpu + $(echo "$body" | json 'd["result"]["candidate_cpu_s"]'))")
+  done
+  end=$(date +%s.%N)
+  for w in "${workers[@]}"; do kill -TERM "$w"; done
+  kill -TERM "$server"
+  python3 -c "print(f'{$end - $start:.2f} {$cpu:.2f}')"
+}
+
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+read -r wall1 cpu1 < <(run_batch 1)
+read -r wall2 cpu2 < <(run_batch 2)
+python3 - "$jobs" "$wall1" "$cpu1" "$wall2" "$cpu2" <<'PY'
+import sys
+jobs, w1, c1, w2, c2 = int(sys.argv[1]), *map(float, sys.argv[2:])
+print(f"throughput 1 worker : {jobs} jobs in {w1:.2f} s wall = {jobs / w1:.3f} jobs/s, {c1:.2f} CPU-s in the jobs")
+print(f"throughput 2 workers: {jobs} jobs in {w2:.2f} s wall = {jobs / w2:.3f} jobs/s, {c2:.2f} CPU-s in the jobs")
+print(f"ratio 2 vs 1 workers: {w1 / w2:.2f}x")
+PY
+echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
+"$psql_bin" -X -q "$admin" -c "CREATE DATABASE bench_claims" >/dev/null
+"$root/build/bench/bench_claims" --db "${base%/*}/bench_claims" --claimers "$claimers" --tasks "$tasks"
