@@ -28,6 +28,10 @@ CommandRegistrar reg("worker", [](CLI::App& app, CliContext& ctx) {
   sub->add_option("--concurrency", o->concurrency, "Jobs this worker runs at once")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
+  sub->add_option("--exit-when-idle", o->exit_when_idle_s,
+                  "Exit 0 once nothing was claimable for this many seconds (0 = run until SIGTERM; for Slurm, Kubernetes Jobs)")
+      ->check(CLI::Range(0.0, 1e7))
+      ->capture_default_str();
   sub->add_option("--max-attempts", o->max_attempts,
                   "Crashes (lapsed leases) before a job this worker finds abandoned fails for good")
       ->check(CLI::Range(1, 100))

@@ -41,6 +41,7 @@ struct WorkerState {
   bool wake = false;
   bool stop = false;     // no new claims (drain)
   std::vector<Slot> slots;
+  Clock::time_point last_busy = Clock::now();  // a claim or a job end
 
   int Running() const {
     int n = 0;
@@ -209,10 +210,21 @@ void SlotLoop(Store& store, const JobKindRegistry& kinds, JobEvents& events, con
     auto claimed = store.ClaimNextJob(LeaseRequest{owner, o.lease_s});
     if (claimed && claimed->has_value()) {
       RunOne(store, kinds, events, o, state, slot_index, **claimed);
+      std::lock_guard lock(state.mu);
+      state.last_busy = Clock::now();
       continue;
     }
     if (!claimed) spdlog::error("event=claim_failed worker={} error=\"{}\"", owner, LogEscape(claimed.error().message));
     std::unique_lock lock(state.mu);
+    // A batch-system worker (Slurm array task, Kubernetes Job pod) ends when the queue
+    // has stayed empty that long, so its allocation is given back.
+    if (o.exit_when_idle_s > 0 && state.Running() == 0 &&
+        Clock::now() - state.last_busy > std::chrono::duration<double>(o.exit_when_idle_s)) {
+      spdlog::info("event=worker_idle_exit idle_s={}", o.exit_when_idle_s);
+      state.stop = true;
+      state.cv.notify_all();
+      break;
+    }
     // Poll now and then too: jobs may be queued by another process sharing the store.
     state.cv.wait_for(lock, std::chrono::seconds(1), [&] { return state.stop || state.wake; });
   }

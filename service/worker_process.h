@@ -25,6 +25,7 @@ struct WorkerProcessOptions {
   std::string worker_id;              // lease owner; unique per process (stable: see --worker-id)
   int concurrency = 1;                // jobs at once (unsupervised only)
   int max_attempts = 3;               // crashes before a job fails, when this worker expires leases
+  double exit_when_idle_s = 0;        // exit 0 after this long with nothing to claim (0 = never; batch systems)
   double lease_s = 10;                // lease length, s
   double heartbeat_s = 1;             // renewal interval, s
   std::int64_t memory_limit_mb = 0;   // RLIMIT_AS; 0 = none

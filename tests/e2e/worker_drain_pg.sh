@@ -2,7 +2,8 @@
 # `rewardaudit worker` on the shared PostgreSQL test cluster (CTest fixture pg): one
 # worker with --concurrency 2 runs two jobs at once (/v1/workers shows 2/2 running);
 # SIGTERM drains it (state draining, both jobs finish, exit 0, its row is gone); a second
-# worker given SIGTERM twice puts its running job back in the queue (not a crash) and exits.
+# worker given SIGTERM twice puts its running job back in the queue (not a crash) and exits;
+# a third with --exit-when-idle runs that job and exits 0 once the queue stays empty.
 set -euo pipefail
 src=${1:?source dir}
 ra=${2:?rewardaudit binary}
@@ -71,4 +72,14 @@ kill -0 "$B" 2>/dev/null && fail "a second SIGTERM did not end the worker"
 wait "$B" || fail "worker exited non-zero after the second SIGTERM"
 [ "$(field "$J3" state)" = queued ] || fail "job 3 is $(field "$J3" state), not back in the queue"
 [ "$(field "$J3" crashes)" = 0 ] || fail "a requeue counted as a crash"
+echo "second SIGTERM: job re-queued, worker exited 0"
+
+# A batch-system worker: takes the re-queued job, then exits 0 once the queue stays empty.
+"$ra" worker --db "$URL" --worker-id drain-c --job-threads 1 --exit-when-idle 1 >"$work/c.log" 2>&1 &
+C=$!
+pids+=($C)
+for _ in $(seq 600); do kill -0 "$C" 2>/dev/null || break; sleep 0.1; done
+kill -0 "$C" 2>/dev/null && fail "--exit-when-idle worker did not exit"
+wait "$C" || fail "--exit-when-idle worker exited non-zero"
+[ "$(field "$J3" state)" = succeeded ] || fail "job 3 is $(field "$J3" state) after the idle-exit worker"
 echo "PASS"
