@@ -1,5 +1,8 @@
 #include "service/job_execution.h"
 
+#include <chrono>
+#include <thread>
+
 #include <spdlog/spdlog.h>
 
 #include "service/api_error.h"
@@ -7,6 +10,11 @@
 #include "service/progress_reporter.h"
 
 namespace ra::service {
+namespace {
+
+constexpr int kFinishRetries = 30;  // one a second: longer than a database restart takes
+
+}  // namespace
 
 Result<JobOutput> ExecuteJob(const JobRecord& job, const JobKindRegistry& kinds, Store& store, JobEvents& events,
                              const ExecutionOptions& options, ExecutionFlags& flags) {
@@ -70,7 +78,16 @@ WrittenOutcome WriteJobOutcome(Store& store, const JobRecord& job, Result<JobOut
     w.error_message = output.error().message;
   }
   w.state = outcome.state;
-  if (auto s = store.FinishJob(job.id, outcome); !s) {
+  // A shared database that is restarting answers "unavailable" for a few seconds: keep
+  // the result rather than let the lease lapse and the job run again. (The fence still
+  // refuses the write once another worker holds the job.)
+  Status s = store.FinishJob(job.id, outcome);
+  for (int retry = 0; !s && s.error().code == "db_unavailable" && retry < kFinishRetries; ++retry) {
+    spdlog::warn("event=finish_retry job={} error=\"{}\"", job.id, LogEscape(s.error().message));
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+    s = store.FinishJob(job.id, outcome);
+  }
+  if (!s) {
     spdlog::error("event=finish_failed job={} error=\"{}\"", job.id, LogEscape(s.error().message));
     if (lease_owner.empty()) (void)store.RequeueJob(job.id);  // never leave it running
     w.requeued = true;
