@@ -32,7 +32,7 @@ admin=${base%/*}/postgres
 json() { python3 -c "import json,sys; d=json.load(sys.stdin); print(eval(sys.argv[1]))" "$1"; }
 psql_bin=$(. "$work/pg/cluster.env"; echo "$bin/psql")
 
-# run_batch N: wall seconds and summed candidate CPU-s for $jobs rank jobs on N workers.
+# run_batch N: writes "wall_s cpu_s" of $jobs rank jobs on N workers to $work/batchN.
 run_batch() {
   local n=$1 db="bench_w$1"
   "$psql_bin" -X -q "$admin" -c "CREATE DATABASE $db" >/dev/null
@@ -72,12 +72,14 @@ run_batch() {
   end=$(date +%s.%N)
   for w in "${workers[@]}"; do kill -TERM "$w"; done
   kill -TERM "$server"
-  python3 -c "print(f'{$end - $start:.2f} {$cpu:.2f}')"
+  python3 -c "print(f'{$end - $start:.2f} {$cpu:.2f}')" > "$work/batch$n"
 }
 
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
-read -r wall1 cpu1 < <(run_batch 1)
-read -r wall2 cpu2 < <(run_batch 2)
+run_batch 1
+run_batch 2
+read -r wall1 cpu1 < "$work/batch1"
+read -r wall2 cpu2 < "$work/batch2"
 python3 - "$jobs" "$wall1" "$cpu1" "$wall2" "$cpu2" <<'PY'
 import sys
 jobs, w1, c1, w2, c2 = int(sys.argv[1]), *map(float, sys.argv[2:])

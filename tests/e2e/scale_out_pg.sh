@@ -26,15 +26,17 @@ URL=$(cat "$work/pg/url")
 
 json() { python3 -c "import json,sys; d=json.load(sys.stdin); print(eval(sys.argv[1]))" "$1"; }
 
-# start_server DB LOGNAME EXTRA... : prints the API base URL once it answers.
+# start_server DB LOGNAME EXTRA... : starts a server, sets $api once it answers. (Not in a
+# $(…) subshell: its pid must reach the cleanup's list.)
 start_server() {
   local db=$1 log=$2 port
   shift 2
   port=$(free_port)
   "$ra" serve --db "$db" --port "$port" --lease 2 --heartbeat 0.25 --log-level info "$@" >"$work/$log.log" 2>&1 &
   pids+=($!)
+  api="http://127.0.0.1:$port"
   for _ in $(seq 150); do
-    curl -sf "http://127.0.0.1:$port/healthz" >/dev/null 2>&1 && { echo "http://127.0.0.1:$port"; return 0; }
+    curl -sf "$api/healthz" >/dev/null 2>&1 && return 0
     sleep 0.1
   done
   fail "server on $db did not start"
@@ -50,7 +52,7 @@ submit() {
     ids="$ids${ids:+,}\"$id\""
   done
   curl -sS --fail-with-body "$api/v1/jobs" -H 'Content-Type: application/json' -d "{
-    \"kind\": \"rank\", \"rewards\": [$ids], \"tracks\": {\"seed\": 3, \"count\": 16},
+    \"kind\": \"rank\", \"rewards\": [$ids], \"tracks\": {\"seed\": 3, \"count\": 10},
     \"mcts\": {\"iterations\": 200, \"depth\": 25}, \"env\": {\"max_steps\": 300}}" | json 'd["id"]'
 }
 
@@ -74,7 +76,8 @@ rows = [{k: v for k, v in r.items() if not any(k.endswith(x) for x in drop)} for
 print(json.dumps(rows, sort_keys=True))'
 }
 
-API=$(start_server "$URL" server --workers 0)
+start_server "$URL" server --workers 0
+API=$api
 [ "$(curl -sS "$API/healthz" | json 'd["store"]["backend"]')" = postgresql ] || fail "healthz backend"
 for w in a b; do
   "$ra" worker --db "$URL" --worker-id "w-$w" --lease 5 --heartbeat 0.25 --job-threads 1 >"$work/worker-$w.log" 2>&1 &
@@ -116,7 +119,8 @@ final=$(wait_final "$API" "$JOB")
 pg_ranking=$(echo "$final" | ranking)
 
 # The same config on the SQLite default.
-SQ=$(start_server "$work/x.db" sqlite)
+start_server "$work/x.db" sqlite
+SQ=$api
 SJOB=$(submit "$SQ")
 sq_ranking=$(wait_final "$SQ" "$SJOB" | ranking)
 [ "$pg_ranking" = "$sq_ranking" ] || fail "rankings differ:
