@@ -56,7 +56,7 @@ run_batch() {
   local start end workers=()
   start=$(date +%s.%N)
   for w in $(seq "$n"); do
-    "$ra" worker --db "$url" --worker-id "bench-$w" --job-threads 1 --log-level warn >"$work/worker$n-$w.log" 2>&1 &
+    "$ra" worker --db "$url" --worker-id "bench-$w" --job-threads 1 --log-level info >"$work/worker$n-$w.log" 2>&1 &
     workers+=($!)
     pids+=($!)
   done
@@ -72,6 +72,7 @@ run_batch() {
   end=$(date +%s.%N)
   for w in "${workers[@]}"; do kill -TERM "$w"; done
   kill -TERM "$server"
+  grep -h "event=job_end" "$work"/worker"$n"-*.log | sed "s/^.*event=job_end/  job_end/" >&2 || true
   python3 -c "print(f'{$end - $start:.2f} {$cpu:.2f}')" > "$work/batch$n"
 }
 

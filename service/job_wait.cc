@@ -11,6 +11,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+constexpr auto kStoreRecheck = std::chrono::milliseconds(250);
+
 // Counts this request as a long poll while alive; refuses when too many already wait.
 class LongPollSlot {
  public:
@@ -48,7 +50,10 @@ Result<WaitedJob> WaitForJob(ServiceContext& ctx, const HttpRequest& req, const 
         ctx.events.ShuttingDown()) {
       return WaitedJob{std::move(*job), slot.has_value() && !slot->granted()};
     }
-    ctx.events.WaitChange(seen, deadline);
+    // Events are bumped by this server's own workers only; a worker in another process
+    // that shares the store (`rewardaudit worker` on another host, against PostgreSQL)
+    // finishes jobs without telling us, so look at the store again every so often.
+    ctx.events.WaitChange(seen, std::min(deadline, Clock::now() + kStoreRecheck));
   }
 }
 

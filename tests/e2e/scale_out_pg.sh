@@ -113,6 +113,13 @@ bash "$src/tests/pg/pg_cluster.sh" restart "$work/pg"
 echo "database restarted during attempt 2"
 
 final=$(wait_final "$API" "$JOB")
+# The long poll saw the remote worker's finish within a fraction of a second (the server
+# re-reads the store while it waits; no event reaches it from another process).
+lag=$(echo "$final" | python3 -c '
+import datetime, json, sys
+f = datetime.datetime.fromisoformat(json.load(sys.stdin)["finished_at"].replace("Z", "+00:00"))
+print((datetime.datetime.now(datetime.timezone.utc) - f).total_seconds())')
+python3 -c "import sys; sys.exit(0 if $lag < 3 else 1)" || fail "the long poll answered ${lag} s after the job finished"
 [ "$(echo "$final" | json 'd["state"]')" = succeeded ] || fail "job ended $(echo "$final" | json 'd["state"], d["error"]')"
 [ "$(echo "$final" | json 'd["crashes"]')" = 1 ] || fail "crashes != 1"
 [ "$(curl -sS "$API/v1/workers" | json 'd["count"]')" = 1 ] || fail "the killed worker is still listed"
