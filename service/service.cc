@@ -67,7 +67,7 @@ Result<int> Service::Start() {
     return MakeError(ErrorKind::kIo, "serve_failed", "the HTTP server did not start accepting within 10 s");
   }
   spdlog::info("event=listening host={} port={} workers={} isolation={} db=\"{}\" auth={}", config_.http.host, port_,
-               config_.workers, config_.isolation == Isolation::kProcess ? "process" : "thread", config_.db_path, config_.token.empty() ? "off" : "on");
+               config_.workers, config_.isolation == Isolation::kProcess ? "process" : "thread", RedactedStore(config_.db_path), config_.token.empty() ? "off" : "on");
   return port_;
 }
 

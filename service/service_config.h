@@ -47,7 +47,7 @@ struct WorkerProcessConfig {
 };
 
 struct ServiceConfig {
-  std::string db_path = "rewardaudit.db";  // SQLite file, created when missing
+  std::string db_path = "rewardaudit.db";  // SQLite file (created when missing) or postgresql:// URL
   HttpServerOptions http;                  // host, port, body limit, threads
   int workers = 1;                         // jobs run at once (worker processes or threads)
   Isolation isolation = Isolation::kThread;  // `serve` uses kProcess

@@ -114,6 +114,9 @@ Result<std::unique_ptr<Store>> OpenPostgresStore(const std::string& url, const P
 // SQLite file.
 bool IsPostgresUrl(std::string_view db);
 
+// `db` for logs: a PostgreSQL URL's password replaced by "***".
+std::string RedactedStore(std::string_view db);
+
 // The store `db` names: a PostgreSQL URL or a SQLite file path. `connections` sizes the
 // pool (SQLite: read connections).
 Result<std::unique_ptr<Store>> OpenStore(const std::string& db, int connections);

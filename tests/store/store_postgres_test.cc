@@ -22,6 +22,12 @@ TEST(StoreUrl, SchemeSelectsTheBackend) {
   EXPECT_EQ(other.error().code, "bad_store_url");
 }
 
+TEST(StoreUrl, LogsNeverShowAPassword) {
+  EXPECT_EQ(RedactedStore("postgresql://ra:s3cret@db:5432/x"), "postgresql://ra:***@db:5432/x");
+  EXPECT_EQ(RedactedStore("postgresql://ra@db:5432/x"), "postgresql://ra@db:5432/x");
+  EXPECT_EQ(RedactedStore("runs/rewardaudit.db"), "runs/rewardaudit.db");
+}
+
 TEST(PostgresStore, AMalformedUrlIsABadUrl) {
   auto s = OpenStore("postgresql://ra@127.0.0.1:notaport/db", 1);
   ASSERT_FALSE(s);
