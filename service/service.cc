@@ -19,7 +19,8 @@ Result<std::unique_ptr<Service>> Service::Create(ServiceConfig config) {
   std::unique_ptr<Service> s(new Service(std::move(config)));
   // A SQLite file belongs to one server (start-up recovery assumes so); a PostgreSQL
   // database is shared by design and its recovery touches only jobs with no live lease.
-  if (!IsPostgresUrl(s->config_.db_path)) {
+  // (Another URL scheme is refused by OpenStore below as bad_store_url.)
+  if (s->config_.db_path.find("://") == std::string::npos) {
     auto lock = ServerLock::Acquire(s->config_.db_path);
     if (!lock) return std::unexpected(lock.error());
     s->lock_ = std::move(*lock);

@@ -89,6 +89,9 @@ Status PutWorker(Connection& c, const WorkerRecord& w) {
       {Text(w.id), Text(w.host), Int(w.pid), Int(w.concurrency), Int(w.running), Real(w.load_avg), Text(w.state),
        Text(w.started_at), Text(NowRfc3339())});
   if (!r) return std::unexpected(r.error());
+  // Rows of workers that died without removing theirs, once a day old: not kept forever.
+  auto prune = c.Exec(std::string("DELETE FROM workers WHERE heartbeat_ms < ") + kNowMs + " - 86400000");
+  if (!prune) return std::unexpected(prune.error());
   return {};
 }
 

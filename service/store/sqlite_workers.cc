@@ -7,6 +7,8 @@
 namespace ra::service::sqlite {
 namespace {
 
+constexpr std::int64_t kStaleWorkerMs = 24ll * 3600 * 1000;
+
 std::int64_t NowMs() {
   return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
       .count();
@@ -26,7 +28,12 @@ Status PutWorker(ConnectionPool& pool, const WorkerRecord& w) {
   (*q)->Bind(1, w.id).Bind(2, w.host).Bind(3, w.pid).Bind(4, std::int64_t{w.concurrency});
   (*q)->Bind(5, std::int64_t{w.running}).Bind(6, w.load_avg).Bind(7, w.state).Bind(8, w.started_at);
   (*q)->Bind(9, NowRfc3339()).Bind(10, NowMs());
-  return (*q)->Run();
+  if (auto s = (*q)->Run(); !s) return s;
+  // Rows of workers that died without removing theirs, once a day old: not kept forever.
+  auto prune = c->Prepare("DELETE FROM workers WHERE heartbeat_ms < ?");
+  if (!prune) return std::unexpected(prune.error());
+  (*prune)->Bind(1, NowMs() - kStaleWorkerMs);
+  return (*prune)->Run();
 }
 
 Status RemoveWorker(ConnectionPool& pool, std::string_view id) {
