@@ -36,7 +36,6 @@ constexpr const char* kJobColumns =
     "seq, id, kind, state, progress, eta_s, created_at, started_at, finished_at, config, "
     "config_hash, result, error, attempts, cancel_requested, crashes, lease_owner";
 constexpr const char* kRewardColumns = "seq, id, name, source, params, spec, created_at";
-constexpr const char* kArtifactColumns = "id, job_id, name, kind, content_type, size, created_at";
 // Serialises InsertJob's "is the queue full?" check with its insert across processes.
 constexpr std::int64_t kInsertJobLock = 0x7261'6a6f'6273;
 
@@ -73,18 +72,6 @@ JobRecord ReadJob(const Rows& r, int i) {
 
 RewardRecord ReadReward(const Rows& r, int i) {
   return RewardRecord{r.Int(i, 0), r.Text(i, 1), r.Text(i, 2), r.Text(i, 3), r.Text(i, 4), r.Text(i, 5), r.Text(i, 6)};
-}
-
-ArtifactRecord ReadArtifact(const Rows& r, int i) {
-  ArtifactRecord a;
-  a.id = r.Text(i, 0);
-  a.job_id = r.Text(i, 1);
-  a.name = r.Text(i, 2);
-  a.kind = r.Text(i, 3);
-  a.content_type = r.Text(i, 4);
-  a.size = r.Int(i, 5);
-  a.created_at = r.Text(i, 6);
-  return a;
 }
 
 std::unexpected<Error> NotFound(std::string_view what, std::string_view id) {
@@ -454,25 +441,10 @@ class PostgresStore final : public Store {
   }
 
   Result<std::vector<ArtifactRecord>> ListArtifacts(std::string_view job_id) override {
-    return Run([&](Connection& c) -> Result<std::vector<ArtifactRecord>> {
-      RA_PG_TRY(q, c.Exec(std::string("SELECT ") + kArtifactColumns + " FROM artifacts WHERE job_id = $1 ORDER BY seq",
-                          {Text(job_id)}));
-      std::vector<ArtifactRecord> out;
-      for (int i = 0; i < q->Count(); ++i) out.push_back(ReadArtifact(*q, i));
-      return out;
-    });
+    return Run([&](Connection& c) { return pg::ListArtifacts(c, job_id); });
   }
-
   Result<ArtifactRecord> GetArtifact(std::string_view id) override {
-    return Run([&](Connection& c) -> Result<ArtifactRecord> {
-      RA_PG_TRY(q, c.Exec(std::string("SELECT ") + kArtifactColumns + " FROM artifacts WHERE id = $1", {Text(id)}));
-      if (q->Count() == 0) return NotFound("artifact", id);
-      ArtifactRecord a = ReadArtifact(*q, 0);
-      // The bytes in binary result format: exactly what was stored, no hex decoding.
-      RA_PG_TRY(d, c.Exec("SELECT data FROM artifacts WHERE id = $1", {Text(id)}, true));
-      if (d->Count() == 1) a.data = d->Text(0, 0);
-      return a;
-    });
+    return Run([&](Connection& c) { return pg::GetArtifact(c, id); });
   }
 
   Result<WebhookRecord> InsertWebhook(std::string_view job_id, std::string_view url) override {

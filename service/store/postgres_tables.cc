@@ -32,7 +32,44 @@ std::vector<WebhookRecord> ReadHooks(const Rows& r) {
   return out;
 }
 
+constexpr const char* kArtifactColumns = "id, job_id, name, kind, content_type, size, created_at";
+
+ArtifactRecord ReadArtifact(const Rows& r, int i) {
+  ArtifactRecord a;
+  a.id = r.Text(i, 0);
+  a.job_id = r.Text(i, 1);
+  a.name = r.Text(i, 2);
+  a.kind = r.Text(i, 3);
+  a.content_type = r.Text(i, 4);
+  a.size = r.Int(i, 5);
+  a.created_at = r.Text(i, 6);
+  return a;
+}
+
 }  // namespace
+
+Result<std::vector<ArtifactRecord>> ListArtifacts(Connection& c, std::string_view job_id) {
+  auto r = c.Exec(std::string("SELECT ") + kArtifactColumns + " FROM artifacts WHERE job_id = $1 ORDER BY seq",
+                  {Text(job_id)});
+  if (!r) return std::unexpected(r.error());
+  std::vector<ArtifactRecord> out;
+  for (int i = 0; i < r->Count(); ++i) out.push_back(ReadArtifact(*r, i));
+  return out;
+}
+
+Result<ArtifactRecord> GetArtifact(Connection& c, std::string_view id) {
+  auto r = c.Exec(std::string("SELECT ") + kArtifactColumns + " FROM artifacts WHERE id = $1", {Text(id)});
+  if (!r) return std::unexpected(r.error());
+  if (r->Count() == 0) {
+    return MakeError(ErrorKind::kNotFound, "not_found", "artifact '" + std::string(id) + "' does not exist");
+  }
+  ArtifactRecord a = ReadArtifact(*r, 0);
+  // The bytes in binary result format: exactly what was stored, no hex decoding.
+  auto d = c.Exec("SELECT data FROM artifacts WHERE id = $1", {Text(id)}, true);
+  if (!d) return std::unexpected(d.error());
+  if (d->Count() == 1) a.data = d->Text(0, 0);
+  return a;
+}
 
 Result<WebhookRecord> InsertWebhook(Connection& c, std::string_view job_id, std::string_view url) {
   WebhookRecord w;

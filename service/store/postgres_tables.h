@@ -1,5 +1,5 @@
-// The PostgreSQL store's side tables — webhook outbox and workers — as free functions on
-// one connection, kept out of postgres_store.cc, which delegates to these.
+// The PostgreSQL store's side tables — artifact reads, webhook outbox and workers — as
+// free functions on one connection, kept out of postgres_store.cc, which delegates to these.
 #pragma once
 
 #include <string_view>
@@ -14,6 +14,9 @@ namespace ra::service::pg {
 // The database's clock in Unix ms: leases and heartbeats are judged by one clock, not by
 // each host's.
 inline constexpr const char* kNowMs = "(EXTRACT(EPOCH FROM clock_timestamp()) * 1000)::BIGINT";
+
+Result<std::vector<ArtifactRecord>> ListArtifacts(Connection& c, std::string_view job_id);  // without data
+Result<ArtifactRecord> GetArtifact(Connection& c, std::string_view id);
 
 Result<WebhookRecord> InsertWebhook(Connection& c, std::string_view job_id, std::string_view url);
 Result<std::vector<WebhookRecord>> DueWebhooks(Connection& c, std::int64_t now_ms, int limit);
