@@ -17,10 +17,15 @@ Result<std::unique_ptr<Service>> Service::Create(ServiceConfig config) {
                          "pass --token (or env RA_TOKEN), or bind 127.0.0.1");
   }
   std::unique_ptr<Service> s(new Service(std::move(config)));
-  auto lock = ServerLock::Acquire(s->config_.db_path);
-  if (!lock) return std::unexpected(lock.error());
-  s->lock_ = std::move(*lock);
-  auto store = OpenSqliteStore(s->config_.db_path, {.read_connections = 4});
+  // A SQLite file belongs to one server (start-up recovery assumes so); a PostgreSQL
+  // database is shared by design and its recovery touches only jobs with no live lease.
+  // (Another URL scheme is refused by OpenStore below as bad_store_url.)
+  if (s->config_.db_path.find("://") == std::string::npos) {
+    auto lock = ServerLock::Acquire(s->config_.db_path);
+    if (!lock) return std::unexpected(lock.error());
+    s->lock_ = std::move(*lock);
+  }
+  auto store = OpenStore(s->config_.db_path, 4);
   if (!store) return std::unexpected(store.error());
   s->store_ = std::move(*store);
   // Jobs left running by a crash: run them again (results are deterministic).
@@ -63,7 +68,7 @@ Result<int> Service::Start() {
     return MakeError(ErrorKind::kIo, "serve_failed", "the HTTP server did not start accepting within 10 s");
   }
   spdlog::info("event=listening host={} port={} workers={} isolation={} db=\"{}\" auth={}", config_.http.host, port_,
-               config_.workers, config_.isolation == Isolation::kProcess ? "process" : "thread", config_.db_path, config_.token.empty() ? "off" : "on");
+               config_.workers, config_.isolation == Isolation::kProcess ? "process" : "thread", RedactedStore(config_.db_path), config_.token.empty() ? "off" : "on");
   return port_;
 }
 
