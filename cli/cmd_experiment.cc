@@ -40,6 +40,7 @@ struct ExperimentArgs {
   std::int64_t dqn_steps = 200000;
   int train_seeds = 3;
   std::vector<std::string> variants = {"spec", "steering"};
+  bool variants_given = false;  // --dqn-variants on the command line
   int frame_stack = 1;
   std::vector<double> speeds = {10.0, 15.0};
   int iterations = 200;
@@ -82,7 +83,14 @@ int RunLadder(const ExperimentArgs& a) {
   s.seed0 = a.seed0;
   s.dqn_steps = a.dqn_steps;
   s.train_seeds = a.train_seeds;
-  s.variant = a.variants.front();
+  // The ladder study trains one variant. Unless asked otherwise it is the one that learns
+  // the task (issue 17): the first run of the study used the two-variant default's first,
+  // the paper observation, whose agents leave the lane within ~60 steps.
+  if (a.variants_given && a.variants.size() != 1) {
+    std::fprintf(stderr, "error: --dqn-variants: the ladder study trains one variant (spec or steering)\n");
+    return kExitUsage;
+  }
+  s.variant = a.variants_given ? a.variants.front() : "steering";
   s.frame_stack = a.frame_stack;
   s.iterations = a.iterations;
   s.max_steps = a.max_steps;
@@ -489,6 +497,7 @@ CommandRegistrar reg("experiment", [](CLI::App& app, CliContext& ctx) {
       for (const std::string& r : o->results()) joined += (joined.empty() ? "" : ",") + r;
       a->command_line += " " + joined;
     }
+    a->variants_given = ra->get_option("--dqn-variants")->count() > 0;
     ctx.exit_code = a->ladder.empty() ? RunExperiment(*a) : RunLadder(*a);
   });
 });

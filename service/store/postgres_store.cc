@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/check.h"
 #include "service/store/ids.h"
 #include "service/store/postgres_db.h"
 #include "service/store/migrations.h"
@@ -442,6 +443,13 @@ class PostgresStore final : public Store {
 
   Result<std::vector<ArtifactRecord>> ListArtifacts(std::string_view job_id) override {
     return Run([&](Connection& c) { return pg::ListArtifacts(c, job_id); });
+  }
+  Result<ArtifactRecord> GetArtifactInfo(std::string_view id) override {
+    return Run([&](Connection& c) { return pg::GetArtifactInfo(c, id); });
+  }
+  Result<std::string> ReadArtifactRange(std::string_view id, std::int64_t offset, std::int64_t length) override {
+    RA_CHECK(offset >= 0 && length >= 0);
+    return Run([&](Connection& c) { return pg::ReadArtifactRange(c, id, offset, length); });
   }
   Result<ArtifactRecord> GetArtifact(std::string_view id) override {
     return Run([&](Connection& c) { return pg::GetArtifact(c, id); });

@@ -1,5 +1,8 @@
 #include "service/store/postgres_tables.h"
 
+#include <algorithm>
+#include <cstdint>
+#include <limits>
 #include <string>
 
 #include "service/store/ids.h"
@@ -57,13 +60,33 @@ Result<std::vector<ArtifactRecord>> ListArtifacts(Connection& c, std::string_vie
   return out;
 }
 
-Result<ArtifactRecord> GetArtifact(Connection& c, std::string_view id) {
+Result<ArtifactRecord> GetArtifactInfo(Connection& c, std::string_view id) {
   auto r = c.Exec(std::string("SELECT ") + kArtifactColumns + " FROM artifacts WHERE id = $1", {Text(id)});
   if (!r) return std::unexpected(r.error());
   if (r->Count() == 0) {
     return MakeError(ErrorKind::kNotFound, "not_found", "artifact '" + std::string(id) + "' does not exist");
   }
-  ArtifactRecord a = ReadArtifact(*r, 0);
+  return ReadArtifact(*r, 0);
+}
+
+// substring() on bytea detoasts only the slice it needs (all of it up to the slice's end
+// for a compressed value), so a streamed download does not ship the whole blob per chunk.
+Result<std::string> ReadArtifactRange(Connection& c, std::string_view id, std::int64_t offset, std::int64_t length) {
+  // substring(bytea) takes int4 positions; a bytea holds at most 1 GB, so clamping loses nothing.
+  constexpr std::int64_t kMaxInt = std::numeric_limits<std::int32_t>::max() - 1;
+  auto r = c.Exec("SELECT substring(data FROM $2::INTEGER + 1 FOR $3::INTEGER) FROM artifacts WHERE id = $1",
+                  {Text(id), Int(std::min(offset, kMaxInt)), Int(std::min(length, kMaxInt))}, true);
+  if (!r) return std::unexpected(r.error());
+  if (r->Count() == 0) {
+    return MakeError(ErrorKind::kNotFound, "not_found", "artifact '" + std::string(id) + "' does not exist");
+  }
+  return r->Text(0, 0);
+}
+
+Result<ArtifactRecord> GetArtifact(Connection& c, std::string_view id) {
+  auto info = GetArtifactInfo(c, id);
+  if (!info) return info;
+  ArtifactRecord a = std::move(*info);
   // The bytes in binary result format: exactly what was stored, no hex decoding.
   auto d = c.Exec("SELECT data FROM artifacts WHERE id = $1", {Text(id)}, true);
   if (!d) return std::unexpected(d.error());

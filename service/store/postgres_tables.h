@@ -17,6 +17,8 @@ inline constexpr const char* kNowMs = "(EXTRACT(EPOCH FROM clock_timestamp()) * 
 
 Result<std::vector<ArtifactRecord>> ListArtifacts(Connection& c, std::string_view job_id);  // without data
 Result<ArtifactRecord> GetArtifact(Connection& c, std::string_view id);
+Result<ArtifactRecord> GetArtifactInfo(Connection& c, std::string_view id);  // without data
+Result<std::string> ReadArtifactRange(Connection& c, std::string_view id, std::int64_t offset, std::int64_t length);
 
 Result<WebhookRecord> InsertWebhook(Connection& c, std::string_view job_id, std::string_view url);
 Result<std::vector<WebhookRecord>> DueWebhooks(Connection& c, std::int64_t now_ms, int limit);

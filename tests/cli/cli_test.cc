@@ -228,6 +228,7 @@ TEST(Cli, LadderStudyWritesTauPerLevelWithIntervalsForTheGivenSpecs) {
   }
   EXPECT_EQ(levels[1]["speed"], 30.0);
   EXPECT_EQ(j["config"]["dqn_frame_stack"], 2);
+  EXPECT_EQ(j["config"]["dqn_variant"], "steering");  // the variant that learns the task, by default
   EXPECT_TRUE(j["speed_ladder"]["areas"].contains("tau_orders"));
   EXPECT_EQ(j["speed_ladder"]["mcts_ladder"]["axis"], "speed");
   EXPECT_EQ(j["budget_ladder"]["mcts_ladder"]["axis"], "iterations");

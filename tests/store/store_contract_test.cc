@@ -150,6 +150,23 @@ TEST_P(StoreContract, ClaimIsFifoFinishWritesArtifactsAndTheCacheFindsIt) {
   EXPECT_EQ(art->data, bytes);
   EXPECT_EQ(art->size, 9);
   EXPECT_EQ(store_->GetArtifact("art_nope").error().kind, ErrorKind::kNotFound);
+  // Streamed downloads: metadata without bytes, then ranges (short at the end, empty past it).
+  auto info = store_->GetArtifactInfo((*arts)[0].id);
+  ASSERT_TRUE(info);
+  EXPECT_EQ(info->size, 9);
+  EXPECT_EQ(info->name, "a.bin");
+  EXPECT_TRUE(info->data.empty());
+  auto range = [&](std::int64_t offset, std::int64_t length) {
+    auto r = store_->ReadArtifactRange(info->id, offset, length);
+    return r ? *r : "error: " + r.error().message;
+  };
+  EXPECT_EQ(range(0, 4), bytes.substr(0, 4));
+  EXPECT_EQ(range(4, 3), bytes.substr(4, 3));
+  EXPECT_EQ(range(7, 100), bytes.substr(7));
+  EXPECT_EQ(range(9, 5), "");
+  EXPECT_EQ(range(50, 5), "");
+  EXPECT_EQ(store_->ReadArtifactRange("art_nope", 0, 5).error().kind, ErrorKind::kNotFound);
+  EXPECT_EQ(store_->GetArtifactInfo("art_nope").error().kind, ErrorKind::kNotFound);
   EXPECT_EQ(store_->FinishJob(first->id, out).error().code, "job_not_running");
   auto found = store_->FindSucceeded("rank", "h1", R"({"a":1})");
   ASSERT_TRUE(found && found->has_value());
