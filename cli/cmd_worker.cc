@@ -1,4 +1,4 @@
-// `rewardaudit worker`: one worker process (service/worker_process.h). `serve` starts
+// `rewardaudit worker`: one worker process (service/jobs/worker_process.h). `serve` starts
 // these itself (`--supervised`); started by hand it claims jobs from the given store
 // until SIGTERM or SIGINT, finishing the job it runs.
 #include <memory>
@@ -8,7 +8,7 @@
 #include <spdlog/spdlog.h>
 
 #include "cli/command_registry.h"
-#include "service/worker_process.h"
+#include "service/jobs/worker_process.h"
 
 namespace ra::cli {
 namespace {

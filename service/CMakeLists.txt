@@ -1,8 +1,17 @@
-# ra_service: the HTTP/JSON service (SPEC §7). httplib appears only in http_*.cc, sqlite
-# only in store/; the engines run the job kinds (rank, train, mpc, tune).
-add_subdirectory(dashboard)
+# ra_service: the HTTP/JSON service (SPEC §7), one sub-folder per part:
+#   http/      the HTTP edge: server, router, request pipeline, errors, metrics (httplib only
+#              in http/http_*.cc)
+#   api/       the JSON API's handlers (handlers_<resource>.cc); routes.cc is the table
+#   jobs/      job kinds, their engines' adapters, the executor, workers and supervisor
+#   webhooks/  the outbox's dispatcher, URL policy and signatures (OpenSSL only here)
+#   ui/        the plot and dashboard handlers, plot replay, the embedded dashboard
+#   store/     the store interface and SQLite (sqlite only here)
+add_subdirectory(ui/dashboard)
 file(GLOB RA_SERVICE_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/*.cc ${CMAKE_CURRENT_SOURCE_DIR}/store/*.cc)
+  ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/http/*.cc ${CMAKE_CURRENT_SOURCE_DIR}/api/*.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/jobs/*.cc ${CMAKE_CURRENT_SOURCE_DIR}/webhooks/*.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/ui/*.cc ${CMAKE_CURRENT_SOURCE_DIR}/store/*.cc)
 ra_add_library(ra_service
   SOURCES ${RA_SERVICE_SOURCES}
   DEPS ra_sim ra_reward ra_common PkgConfig::HTTPLIB SQLite::SQLite3

@@ -1,20 +1,53 @@
-// Route modules: each feature file adds its routes to the table. Service registers every
-// module listed in RegisterAllRoutes (routes.cc); a new feature (plots, the dashboard)
-// adds a module there and nothing else changes.
+// The request handlers, one file per resource (api/handlers_<resource>.cc,
+// ui/handlers_<resource>.cc); routes.cc binds each to its method and path. A handler
+// validates and answers; long work is enqueued for the workers (jobs/).
 #pragma once
 
-#include "service/router.h"
+#include <memory>
+
+#include "service/api/model_cache.h"
+#include "service/http/http_message.h"
 #include "service/service_context.h"
 
 namespace ra::service {
 
-void RegisterSystemRoutes(Router& router, ServiceContext& ctx);    // /healthz, /metrics
-void RegisterRewardRoutes(Router& router, ServiceContext& ctx);    // /v1/validate, /v1/rewards…
-void RegisterJobRoutes(Router& router, ServiceContext& ctx);       // /v1/jobs…
-void RegisterArtifactRoutes(Router& router, ServiceContext& ctx);  // artifacts, models
-void RegisterGateRoutes(Router& router, ServiceContext& ctx);      // /v1/jobs/{id}/verdict
-void RegisterWebhookRoutes(Router& router, ServiceContext& ctx);   // /v1/jobs/{id}/webhooks
+// api/handlers_system.cc
+HttpResponse GetHealth(ServiceContext& ctx, const HttpRequest& req);
+HttpResponse GetLimits(ServiceContext& ctx, const HttpRequest& req);
+HttpResponse GetMetrics(ServiceContext& ctx, const HttpRequest& req);
 
-void RegisterAllRoutes(Router& router, ServiceContext& ctx);
+// api/handlers_rewards.cc
+HttpResponse Validate(ServiceContext& ctx, const HttpRequest& req);
+HttpResponse CreateReward(ServiceContext& ctx, const HttpRequest& req);
+HttpResponse ListRewards(ServiceContext& ctx, const HttpRequest& req);
+HttpResponse GetReward(ServiceContext& ctx, const HttpRequest& req);
+HttpResponse DeleteReward(ServiceContext& ctx, const HttpRequest& req);
+
+// api/handlers_jobs.cc
+HttpResponse SubmitJob(ServiceContext& ctx, const HttpRequest& req);
+HttpResponse ListJobs(ServiceContext& ctx, const HttpRequest& req);
+HttpResponse GetJob(ServiceContext& ctx, const HttpRequest& req);
+HttpResponse CancelJob(ServiceContext& ctx, const HttpRequest& req);
+
+// api/handlers_artifacts.cc
+HttpResponse ListArtifacts(ServiceContext& ctx, const HttpRequest& req);
+HttpResponse GetJobArtifact(ServiceContext& ctx, const HttpRequest& req);
+HttpResponse GetArtifact(ServiceContext& ctx, const HttpRequest& req);
+HttpResponse ActModel(ModelCache& models, const HttpRequest& req);
+
+// api/handlers_gate.cc
+HttpResponse GetVerdict(ServiceContext& ctx, const HttpRequest& req);
+
+// api/handlers_webhooks.cc
+HttpResponse ListJobWebhooks(ServiceContext& ctx, const HttpRequest& req);
+
+// ui/handlers_dashboard.cc: the embedded page and its assets (ui/dashboard/).
+HttpResponse ServeAsset(ServiceContext& ctx, const HttpRequest& req);
+
+// ui/handlers_plots.cc: SVG plots of a succeeded job; the state holds the rendered-plot
+// cache and the one-replay-at-a-time lock.
+struct PlotState;
+std::shared_ptr<PlotState> MakePlotState(ServiceContext& ctx);
+HttpResponse GetPlot(PlotState& plots, const HttpRequest& req);
 
 }  // namespace ra::service

@@ -2,10 +2,10 @@
 
 #include <spdlog/spdlog.h>
 
-#include "service/fault_kind.h"
-#include "service/handlers.h"
-#include "service/worker_pool.h"
-#include "service/worker_supervisor.h"
+#include "service/jobs/fault_kind.h"
+#include "service/routes.h"
+#include "service/jobs/worker_pool.h"
+#include "service/jobs/worker_supervisor.h"
 
 namespace ra::service {
 

@@ -11,18 +11,18 @@
 #include <thread>
 
 #include "common/error.h"
-#include "service/http_server.h"
-#include "service/job_events.h"
-#include "service/job_kind.h"
-#include "service/metrics.h"
-#include "service/request_pipeline.h"
-#include "service/router.h"
+#include "service/http/http_server.h"
+#include "service/jobs/job_events.h"
+#include "service/jobs/job_kind.h"
+#include "service/http/metrics.h"
+#include "service/http/request_pipeline.h"
+#include "service/http/router.h"
 #include "service/server_lock.h"
 #include "service/service_config.h"
 #include "service/service_context.h"
 #include "service/store/store.h"
-#include "service/job_executor.h"
-#include "service/webhook_dispatcher.h"
+#include "service/jobs/job_executor.h"
+#include "service/webhooks/webhook_dispatcher.h"
 
 namespace ra::service {
 

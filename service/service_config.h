@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "service/http_server.h"
-#include "service/webhook_dispatcher.h"
+#include "service/http/http_server.h"
+#include "service/webhooks/webhook_dispatcher.h"
 
 namespace ra::service {
 

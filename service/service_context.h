@@ -4,12 +4,12 @@
 
 #include <atomic>
 
-#include "service/job_events.h"
-#include "service/job_kind.h"
-#include "service/metrics.h"
+#include "service/jobs/job_events.h"
+#include "service/jobs/job_kind.h"
+#include "service/http/metrics.h"
 #include "service/service_config.h"
 #include "service/store/store.h"
-#include "service/job_executor.h"
+#include "service/jobs/job_executor.h"
 
 namespace ra::service {
 

@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "service/http_head.h"
+#include "service/http/http_head.h"
 #include "tests/service/raw_http.h"
 #include "tests/service/test_server.h"
 

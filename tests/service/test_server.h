@@ -12,7 +12,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "service/job_kind.h"
+#include "service/jobs/job_kind.h"
 #include "service/service.h"
 #include "tests/service/test_util.h"
 

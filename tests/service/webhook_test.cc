@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "service/webhook_url.h"
+#include "service/webhooks/webhook_url.h"
 #include "tests/service/test_server.h"
 
 namespace ra::service {

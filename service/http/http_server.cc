@@ -1,0 +1,219 @@
+#include "service/http/http_server.h"
+
+#include <httplib.h>
+#include <sys/socket.h>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <exception>
+#include <thread>
+
+#include "service/http/http_edge.h"
+
+namespace ra::service {
+namespace {
+
+// httplib's accept loop hands every accepted socket to our edge instead of running the
+// connection on one of its threads (process_and_close_socket is httplib's virtual hook
+// for exactly this; SSLServer overrides it too). Requests come back through ServeOne.
+class EdgeHttpServer final : public httplib::Server {
+ public:
+  void SetEdge(ConnectionEdge* edge) { edge_ = edge; }
+  // httplib 0.11 listens with a backlog of 5: a burst of connections overflows it and the
+  // kernel drops SYNs (clients retry after 1 s, 3 s, …). listen() again raises it.
+  void RaiseBacklog() {
+    const int fd = svr_sock_.load();
+    if (fd >= 0) ::listen(fd, SOMAXCONN);
+  }
+  bool ServeOne(httplib::Stream& stream, bool last, bool& closed) {
+    return process_request(stream, last, closed, nullptr);
+  }
+
+ private:
+  bool process_and_close_socket(socket_t sock) override {
+    edge_->Admit(sock);
+    return true;
+  }
+  ConnectionEdge* edge_ = nullptr;
+};
+
+// Admission is a non-blocking hand-over, so it runs on the accept thread itself.
+class InlineQueue final : public httplib::TaskQueue {
+ public:
+  void enqueue(std::function<void()> fn) override { fn(); }
+  void shutdown() override {}
+};
+
+HttpRequest Convert(const httplib::Request& in) {
+  HttpRequest out;
+  out.method = in.method;
+  out.path = in.path;
+  const auto q = in.target.find('?');
+  if (q != std::string::npos) out.query = ParseQueryString(std::string_view(in.target).substr(q + 1));
+  out.headers.reserve(in.headers.size());
+  for (const auto& [name, value] : in.headers) {
+    std::string lower = name;
+    std::transform(lower.begin(), lower.end(), lower.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    out.headers.emplace_back(std::move(lower), value);
+  }
+  out.remote_addr = in.remote_addr;
+  return out;
+}
+
+void Apply(const HttpResponse& in, httplib::Response& out) {
+  out.status = in.status;
+  for (const auto& [name, value] : in.headers) out.set_header(name, value);
+  out.set_content(in.body, in.content_type);
+}
+
+HttpResponse InternalError() {
+  HttpResponse r;
+  r.status = 500;
+  r.body = R"({"error":{"code":"internal","message":"internal error: unexpected exception"}})";
+  return r;
+}
+
+}  // namespace
+
+struct HttpServer::Impl {
+  HttpServerOptions options;
+  HttpHandler handler;
+  EdgeHttpServer server;
+  std::unique_ptr<ConnectionEdge> edge;
+
+  HttpResponse Handle(HttpRequest& r) {
+    try {
+      return handler(r);
+    } catch (...) {
+      return InternalError();
+    }
+  }
+};
+
+HttpServer::HttpServer(HttpServerOptions options, HttpHandler handler)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->options = std::move(options);
+  impl_->handler = std::move(handler);
+  auto& s = impl_->server;
+  const HttpServerOptions& o = impl_->options;
+  Impl* impl = impl_.get();
+
+  EdgeOptions edge;
+  edge.head = {o.max_head_bytes, o.max_headers, o.max_body_bytes};
+  edge.head_timeout_s = o.head_timeout_s;
+  edge.idle_timeout_s = o.keep_alive_timeout_s;
+  edge.body_timeout_s = o.body_timeout_s;
+  edge.io_timeout_s = std::max(o.read_timeout_s, o.write_timeout_s);
+  edge.request_threads = std::max(2, o.threads);
+  edge.max_requests_per_connection = o.keep_alive_max_requests;
+  impl_->edge = std::make_unique<ConnectionEdge>(
+      edge,
+      [impl](httplib::Stream& stream, bool last, bool& closed) { return impl->server.ServeOne(stream, last, closed); },
+      [impl](const EdgeRefusal& refusal) {
+        HttpRequest r;
+        r.method = "-";
+        r.path = "-";
+        r.remote_addr = refusal.remote_addr;
+        r.adapter_status = refusal.status;
+        r.adapter_code = refusal.code;
+        r.adapter_message = refusal.message;
+        return impl->Handle(r);
+      });
+  s.SetEdge(impl_->edge.get());
+  s.new_task_queue = [] { return new InlineQueue(); };
+  s.set_tcp_nodelay(true);  // without it: ~250 req/s (Nagle + delayed ACK)
+  s.set_keep_alive_max_count(static_cast<std::size_t>(o.keep_alive_max_requests));
+  s.set_keep_alive_timeout(o.keep_alive_timeout_s);
+  s.set_read_timeout(o.read_timeout_s, 0);
+  s.set_write_timeout(o.write_timeout_s, 0);
+  s.set_payload_max_length(o.max_body_bytes);
+  s.set_default_headers({{"X-Content-Type-Options", "nosniff"}});
+
+  auto dispatch = [impl](const httplib::Request& req, httplib::Response& res) {
+    HttpRequest ours = Convert(req);
+    Apply(impl->Handle(ours), res);
+  };
+  // Bodies are read through a content reader, bounded by our limit whatever the framing
+  // (chunked bodies have no Content-Length for httplib's own limit to see), and never
+  // through httplib's form-body path, whose compiled-in 8 KiB cap answers 413.
+  auto with_body = [impl](const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& read) {
+    const std::size_t limit = impl->options.max_body_bytes;
+    std::string body;
+    bool over = false;
+    const bool ok = read([&](const char* data, std::size_t n) {
+      if (body.size() + n > limit) {
+        over = true;
+        return false;
+      }
+      body.append(data, n);
+      return true;
+    });
+    HttpRequest ours = Convert(req);
+    if (over || !ok) {
+      ours.adapter_status = over ? 413 : 400;
+      ConnectionEdge::CloseAfterResponse();  // the rest of the body is still on the wire
+      res.set_header("Connection", "close");
+    } else {
+      ours.body = std::move(body);
+    }
+    Apply(impl->Handle(ours), res);
+  };
+  const std::string any = ".*";
+  s.Get(any, dispatch);
+  s.Options(any, dispatch);
+  s.Post(any, with_body);
+  s.Put(any, with_body);
+  s.Patch(any, with_body);
+  s.Delete(any, with_body);
+  // Refusals made by httplib itself (400 malformed, 414 …) arrive here with an empty
+  // body; our own error responses already carry one.
+  s.set_error_handler(httplib::Server::HandlerWithResponse([impl](const httplib::Request& req, httplib::Response& res) {
+    if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    HttpRequest ours = Convert(req);
+    ours.adapter_status = res.status;
+    Apply(impl->Handle(ours), res);
+    return httplib::Server::HandlerResponse::Handled;
+  }));
+  s.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
+    Apply(InternalError(), res);
+  });
+}
+
+HttpServer::~HttpServer() { Stop(); }
+
+Result<int> HttpServer::Bind() {
+  const int port = impl_->options.port == 0
+                       ? impl_->server.bind_to_any_port(impl_->options.host)
+                       : (impl_->server.bind_to_port(impl_->options.host, impl_->options.port)
+                              ? impl_->options.port
+                              : -1);
+  if (port > 0) impl_->server.RaiseBacklog();
+  if (port <= 0) {
+    return MakeError(ErrorKind::kIo, "bind_failed",
+                     "cannot listen on " + impl_->options.host + ":" +
+                         std::to_string(impl_->options.port) +
+                         " (address in use or not available)");
+  }
+  return port;
+}
+
+void HttpServer::Serve() { impl_->server.listen_after_bind(); }
+
+bool HttpServer::WaitUntilServing(double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!impl_->server.is_running()) {
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return true;
+}
+
+void HttpServer::Stop() {
+  if (!impl_) return;
+  impl_->server.stop();
+  if (impl_->edge) impl_->edge->Stop();
+}
+
+}  // namespace ra::service

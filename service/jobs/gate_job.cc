@@ -1,0 +1,72 @@
+// `gate` jobs: the CI gate (gate/gate.h) of a candidate reward against a baseline, each a
+// stored reward id or an inline spec. The verdict is in the result (and at
+// GET /v1/jobs/{id}/verdict); junit.xml is an artifact for CI test reporters. Configs are
+// normalised like every kind's, so gating an unchanged pair again is a cache hit.
+#include <memory>
+
+#include "gate/gate.h"
+#include "gate/junit.h"
+#include "service/http/api_error.h"
+#include "service/jobs/job_kind.h"
+#include "service/jobs/reward_check.h"
+
+namespace ra::service {
+namespace {
+
+class GateKind final : public JobKind {
+ public:
+  std::string_view Name() const override { return "gate"; }
+  int MinRewards() const override { return 2; }
+  int MaxRewards() const override { return 2; }
+  std::vector<std::string> RewardRoles() const override { return {"candidate", "baseline"}; }
+
+  Result<nlohmann::json> Normalize(const nlohmann::json& request, const JobLimits& limits) const override {
+    auto config = gate::GateConfigFromJson(WithoutGenericKeys(request));
+    if (!config) return std::unexpected(config.error());
+    const mcts::RankConfig& rc = config->rank;
+    if (auto s = CapAt(rc.tracks, limits.max_tracks, "tracks.count"); !s) return std::unexpected(s.error());
+    if (auto s = CapAt(rc.mcts.iterations, limits.max_iterations, "mcts.iterations"); !s) {
+      return std::unexpected(s.error());
+    }
+    if (auto s = CapAt(rc.mcts.depth, limits.max_rollout_depth, "mcts.depth"); !s) return std::unexpected(s.error());
+    if (auto s = CapAt(rc.env.max_steps, limits.max_episode_steps, "env.max_steps"); !s) {
+      return std::unexpected(s.error());
+    }
+    // The MPC bound solves one NLP per track: the mpc kind's cap applies.
+    if (config->rules.min_mpc_fraction) {
+      if (auto s = CapAt(rc.tracks, kMaxMpcGateTracks, "tracks.count"); !s) return std::unexpected(s.error());
+    }
+    return gate::ToJson(*config);
+  }
+
+  Result<JobOutput> Run(const JobContext& ctx) const override {
+    auto config = gate::GateConfigFromJson(WithoutGenericKeys(ctx.config));
+    if (!config) return std::unexpected(config.error());
+    config->rank.threads = ctx.threads;
+    const auto& rewards = ctx.config.at("rewards");
+    gate::GateSide sides[2];
+    for (std::size_t i = 0; i < 2; ++i) {
+      auto compiled = CompileEntry(rewards.at(i));
+      if (!compiled) return std::unexpected(compiled.error());
+      sides[i] = {rewards.at(i).at("name").get<std::string>(), *compiled};
+    }
+    auto report = gate::RunGate(sides[0], sides[1], *config, ctx.control);
+    if (!report) return std::unexpected(report.error());
+    JobOutput out;
+    out.result = gate::ToJson(*report);
+    out.sim_steps = report->sim_steps;
+    out.artifacts.push_back({"junit.xml", "report", "application/xml",
+                             gate::JUnitXml(report->verdict, {report->candidate, report->baseline, report->wall_s}),
+                             ""});
+    return out;
+  }
+
+ private:
+  static constexpr int kMaxMpcGateTracks = 100;
+};
+
+}  // namespace
+
+void RegisterGateKind(JobKindRegistry& registry) { registry.Add(std::make_shared<GateKind>()); }
+
+}  // namespace ra::service

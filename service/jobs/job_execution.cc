@@ -1,0 +1,81 @@
+#include "service/jobs/job_execution.h"
+
+#include <spdlog/spdlog.h>
+
+#include "service/http/api_error.h"
+#include "service/http/log_escape.h"
+#include "service/jobs/progress_reporter.h"
+
+namespace ra::service {
+
+Result<JobOutput> ExecuteJob(const JobRecord& job, const JobKindRegistry& kinds, Store& store, JobEvents& events,
+                             const ExecutionOptions& options, ExecutionFlags& flags) {
+  const JobKind* kind = kinds.Find(job.kind);
+  if (kind == nullptr) {
+    return MakeError(ErrorKind::kInternal, "unknown_kind", "this server cannot run jobs of kind '" + job.kind + "'");
+  }
+  auto config = nlohmann::json::parse(job.config_json, nullptr, false);
+  if (config.is_discarded()) return MakeError(ErrorKind::kInternal, "bad_config", "the stored config is not JSON");
+  ProgressReporter progress(store, events, job.id, options.progress_interval_s, flags.cancel);
+  RunControl control;
+  control.cancel = &flags.cancel;
+  control.on_progress = [&progress](double f) { progress.Report(f); };
+  Result<JobOutput> output = MakeError(ErrorKind::kInternal, "not_run", "not run");
+  try {
+    output = kind->Run(JobContext{config, control, options.threads});
+  } catch (const std::exception& e) {
+    output = MakeError(ErrorKind::kInternal, "engine_exception", std::string("the engine threw: ") + e.what());
+  }
+  if (output) {
+    for (const auto& a : output->artifacts) {
+      if (static_cast<std::int64_t>(a.data.size()) > options.max_artifact_bytes) {
+        output = MakeError(ErrorKind::kLimit, "artifact_too_large",
+                           "artifact " + a.name + " is " + std::to_string(a.data.size()) +
+                               " bytes, over this server's cap of " + std::to_string(options.max_artifact_bytes) +
+                               " bytes; lower the job's size (tracks, steps)");
+        break;
+      }
+    }
+  }
+  if (!output && flags.cancel.load() && output.error().kind != ErrorKind::kCancelled) {
+    // An engine that noticed the flag late may fail otherwise; the cancel wins.
+    output = MakeError(ErrorKind::kCancelled, "cancelled", "cancelled");
+  }
+  return output;
+}
+
+WrittenOutcome WriteJobOutcome(Store& store, const JobRecord& job, Result<JobOutput> output,
+                               const ExecutionFlags& flags, const std::string& lease_owner) {
+  WrittenOutcome w;
+  if (!output && output.error().kind == ErrorKind::kCancelled && flags.requeue.load()) {
+    if (auto s = store.RequeueJob(job.id); !s) {
+      spdlog::error("event=requeue_failed job={} error=\"{}\"", job.id, LogEscape(s.error().message));
+    }
+    spdlog::info("event=job_requeued job={} reason=shutdown", job.id);
+    w.requeued = true;
+    return w;
+  }
+  JobOutcome outcome;
+  outcome.lease_owner = lease_owner;
+  if (output) {
+    outcome.state = JobState::kSucceeded;
+    outcome.result_json = DumpJson(output->result);
+    for (auto& a : output->artifacts) {
+      outcome.artifacts.push_back({a.id, job.id, a.name, a.kind, a.content_type, 0, "", std::move(a.data)});
+    }
+    w.sim_steps = output->sim_steps;
+  } else {
+    outcome.state = output.error().kind == ErrorKind::kCancelled ? JobState::kCancelled : JobState::kFailed;
+    outcome.error_json = DumpJson(ErrorJson(output.error()));
+    w.error_message = output.error().message;
+  }
+  w.state = outcome.state;
+  if (auto s = store.FinishJob(job.id, outcome); !s) {
+    spdlog::error("event=finish_failed job={} error=\"{}\"", job.id, LogEscape(s.error().message));
+    if (lease_owner.empty()) (void)store.RequeueJob(job.id);  // never leave it running
+    w.requeued = true;
+  }
+  return w;
+}
+
+}  // namespace ra::service

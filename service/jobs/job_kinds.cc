@@ -1,0 +1,20 @@
+// The job kinds the service runs; each kind's runner lives in its own <kind>_job.cc.
+#include "service/jobs/job_kind.h"
+
+namespace ra::service {
+
+void RegisterRankKind(JobKindRegistry& registry);
+void RegisterTrainKind(JobKindRegistry& registry);
+void RegisterMpcKind(JobKindRegistry& registry);
+void RegisterTuneKind(JobKindRegistry& registry);
+void RegisterGateKind(JobKindRegistry& registry);
+
+void RegisterBuiltinKinds(JobKindRegistry& registry) {
+  RegisterRankKind(registry);
+  RegisterTrainKind(registry);
+  RegisterMpcKind(registry);
+  RegisterTuneKind(registry);
+  RegisterGateKind(registry);
+}
+
+}  // namespace ra::service

@@ -1,0 +1,90 @@
+// `tune` jobs: search a spec's ranged parameters for the values that maximise the MCTS
+// ranking metric on a small fixed seed set (SPEC §6, baselines/tune.h).
+// Config: {rewards:[1], tune:{budget, algorithm: "bobyqa"|"direct-l"}, env, mcts, tracks}
+// (tracks default to 5 from seed 1000000). Artifacts: the trace (JSON) and the spec
+// rewritten with the best values.
+
+#include <memory>
+
+#include "baselines/tune.h"
+#include "common/json_reader.h"
+#include "service/http/api_error.h"
+#include "service/jobs/job_kind.h"
+#include "service/jobs/work_caps.h"
+
+namespace ra::service {
+namespace {
+
+Result<baselines::TuneConfig> ReadConfig(const nlohmann::json& config) {
+  baselines::TuneConfig c;
+  nlohmann::json rank = WithoutGenericKeys(config);
+  rank.erase("tune");
+  auto r = mcts::RankConfigFromJson(rank, baselines::TuneConfig::DefaultRank());
+  if (!r) return std::unexpected(r.error());
+  c.rank = *r;
+  if (config.contains("tune")) {
+    JsonReader t(config["tune"], "tune");
+    std::string algorithm(solvers::BoxAlgorithmName(c.algorithm));
+    Status s = t.Integer("budget", c.budget);
+    if (s) s = t.String("algorithm", algorithm);
+    if (s) s = t.RejectUnknown();
+    if (!s) return std::unexpected(s.error());
+    auto a = solvers::BoxAlgorithmFromName(algorithm);
+    if (!a) return FieldError("tune.algorithm", "must be one of bobyqa, direct-l");
+    c.algorithm = *a;
+  }
+  if (auto s = c.Validate(); !s) return std::unexpected(s.error());
+  return c;
+}
+
+class TuneKind final : public JobKind {
+ public:
+  std::string_view Name() const override { return "tune"; }
+
+  Result<nlohmann::json> Normalize(const nlohmann::json& request, const JobLimits& limits) const override {
+    auto c = ReadConfig(request);
+    if (!c) return std::unexpected(c.error());
+    if (auto s = CapAt(c->budget, limits.max_tune_evaluations, "tune.budget"); !s) return std::unexpected(s.error());
+    if (auto s = CapAt(c->rank.tracks, limits.max_tracks, "tracks.count"); !s) return std::unexpected(s.error());
+    if (auto s = CapAt(c->rank.mcts.iterations, limits.max_iterations, "mcts.iterations"); !s) {
+      return std::unexpected(s.error());
+    }
+    if (auto s = CapAt(c->rank.env.max_steps, limits.max_episode_steps, "env.max_steps"); !s) {
+      return std::unexpected(s.error());
+    }
+    if (auto s = CheckRankWork(c->rank, 1, limits, c->budget, "tune.budget"); !s) return std::unexpected(s.error());
+    nlohmann::json out = mcts::ToJson(c->rank);
+    out["tune"] = {{"budget", c->budget}, {"algorithm", std::string(solvers::BoxAlgorithmName(c->algorithm))}};
+    return out;
+  }
+
+  Result<JobOutput> Run(const JobContext& ctx) const override {
+    auto c = ReadConfig(ctx.config);
+    if (!c) return std::unexpected(c.error());
+    c->rank.threads = ctx.threads;
+    const nlohmann::json& entry = ctx.config.at("rewards").at(0);
+    std::string source = entry.at("source").get<std::string>();
+    reward::ParamOverrides overrides;
+    const nlohmann::json params = entry.value("params", nlohmann::json::object());
+    for (const auto& [k, v] : params.items()) overrides[k] = v.get<double>();
+    if (!overrides.empty()) {  // the given overrides are the search's starting point
+      auto rewritten = baselines::RewriteParams(source, overrides);
+      if (!rewritten) return std::unexpected(rewritten.error());
+      source = std::move(*rewritten);
+    }
+    auto result = baselines::Tune(source, *c, ctx.control);
+    if (!result) return std::unexpected(result.error());
+    JobOutput out;
+    out.result = baselines::ToJson(*result);
+    out.artifacts.push_back({"tune.json", "report", "application/json", DumpJson(out.result), ""});
+    out.artifacts.push_back({"tuned.rwd", "report", "text/plain; charset=utf-8", result->rewritten_source, ""});
+    return out;
+  }
+};
+
+}  // namespace
+
+void RegisterTuneKind(JobKindRegistry& registry) { registry.Add(std::make_shared<TuneKind>()); }
+
+}  // namespace ra::service
+

@@ -1,0 +1,173 @@
+#include "service/jobs/work_caps.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "dqn/dqn_config.h"
+#include "mcts/rank.h"
+
+namespace ra::service {
+namespace {
+
+std::unexpected<Error> OverLimit(std::string field, std::string message) {
+  Error e{ErrorKind::kLimit, "over_limit", std::move(message), {}, std::move(field)};
+  return std::unexpected(std::move(e));
+}
+
+// A physical quantity must lie in [lo, hi] (units in `unit`).
+Status InRange(double v, double lo, double hi, const std::string& field, const char* unit) {
+  if (std::isfinite(v) && v >= lo && v <= hi) return {};
+  return FieldError(field, fmt::format("{} {} is outside the physically sensible range [{}, {}] {}", v, unit, lo,
+                                       hi, unit));
+}
+
+}  // namespace
+
+double TrackPoints(const sim::EnvConfig& c) {
+  // Mirrors Track::Generate's length: 1.1 × the distance of max_steps plus the lookahead.
+  const double needed = 1.1 * c.speed * c.dt * c.max_steps + 8.0 * c.lookahead + 20.0;
+  return std::ceil(needed / c.sample_spacing) + 1;
+}
+
+Status CheckEnvSense(const sim::EnvConfig& env, const std::string& p, const JobLimits& limits) {
+  const struct {
+    double value, lo, hi;
+    const char* name;
+    const char* unit;
+  } checks[] = {
+      {env.speed, 0.1, 100, "speed", "m/s"},
+      {env.dt, 1e-3, 1, "dt", "s"},
+      {env.lf, 0.1, 10, "lf", "m"},
+      {env.lr, 0.1, 10, "lr", "m"},
+      {env.lane_half_width, 0.1, 50, "lane_half_width", "m"},
+      {env.lookahead, 0.1, 100, "lookahead", "m"},
+      {env.sample_spacing, 0.01, 5, "sample_spacing", "m"},
+      {env.segment_min, 0.1, 10000, "segment_min", "m"},
+      {env.segment_max, 0.1, 10000, "segment_max", "m"},
+      {env.ramp, 0.1, 10000, "ramp", "m"},
+  };
+  for (const auto& c : checks) {
+    if (auto s = InRange(c.value, c.lo, c.hi, p + "." + c.name, c.unit); !s) return s;
+  }
+  const double points = TrackPoints(env);
+  if (points > static_cast<double>(limits.max_track_points)) {
+    return OverLimit(p + ".sample_spacing",
+                     fmt::format("a track of {} needs {:.3g} centerline samples ({:.3g} m of track every {} m), over "
+                                 "this server's cap of {} samples (--max-track-points); raise {}.sample_spacing or "
+                                 "lower {}.max_steps or {}.speed",
+                                 p, points, points * env.sample_spacing, env.sample_spacing,
+                                 limits.max_track_points, p, p, p));
+  }
+  return {};
+}
+
+double RankSimSteps(const mcts::RankConfig& rank, int candidates) {
+  // Per decision: K iterations of a descent plus a rollout to the horizon H (≤ H steps
+  // together), or the simulator-step budget itself; one decision per episode step.
+  const double per_decision = rank.mcts.budget == mcts::BudgetKind::kSimSteps
+                                  ? static_cast<double>(rank.mcts.sim_steps)
+                                  : static_cast<double>(rank.mcts.iterations) * (rank.mcts.depth + 1);
+  const double per_episode = static_cast<double>(rank.env.max_steps) * (per_decision + 1);
+  return static_cast<double>(candidates) * rank.tracks * per_episode;
+}
+
+namespace {
+
+// The rank config one ladder level runs (mcts/ladder.h sweeps exactly this field).
+mcts::RankConfig AtLevel(const mcts::RankConfig& rank, double level) {
+  mcts::RankConfig c = rank;
+  switch (rank.ladder->axis) {
+    case mcts::LadderAxis::kSpeed: c.env.speed = level; break;
+    case mcts::LadderAxis::kIterations: c.mcts.iterations = static_cast<int>(level); break;
+    case mcts::LadderAxis::kLaneHalfWidth: c.env.lane_half_width = level; break;
+  }
+  return c;
+}
+
+}  // namespace
+
+Status CheckRankWork(const mcts::RankConfig& rank, int candidates, const JobLimits& limits, double repeats,
+                     const std::string& repeats_field) {
+  if (auto s = CheckEnvSense(rank.env, "env", limits); !s) return s;
+  double steps = 0;
+  if (rank.ladder) {
+    // A ladder ranks on every level: each level's environment must make sense too.
+    for (double level : rank.ladder->levels) {
+      const mcts::RankConfig c = AtLevel(rank, level);
+      if (auto s = CheckEnvSense(c.env, "env (ladder level " + fmt::format("{}", level) + ")", limits); !s) return s;
+      steps += RankSimSteps(c, candidates);
+    }
+  } else {
+    steps = RankSimSteps(rank, candidates);
+  }
+  steps *= repeats;
+  if (steps <= limits.max_sim_steps) return {};
+  const std::string budget = rank.mcts.budget == mcts::BudgetKind::kSimSteps
+                                 ? fmt::format("{} mcts.sim_steps", rank.mcts.sim_steps)
+                                 : fmt::format("{} mcts.iterations × {} mcts.depth", rank.mcts.iterations,
+                                               rank.mcts.depth);
+  std::string extra = repeats_field.empty() ? "" : fmt::format(" × {} {}", repeats, repeats_field);
+  if (rank.ladder) extra += fmt::format(", summed over {} ladder.levels", rank.ladder->levels.size());
+  return OverLimit("tracks.count",
+                   fmt::format("the job would run about {:.3g} simulator steps ({} rewards × {} tracks.count × {} "
+                               "env.max_steps × {}{}), over this server's cap of {:.3g} (--max-sim-steps); lower "
+                               "tracks.count, mcts.iterations or env.max_steps",
+                               steps, candidates, rank.tracks, rank.env.max_steps, budget, extra,
+                               limits.max_sim_steps));
+}
+
+double DqnWork(const dqn::DqnConfig& d, int eval_tracks, int eval_max_steps) {
+  double weights = 0;
+  int in = d.InputShape().Size();  // frame_stack × (10, or 11 with observe_steering)
+  for (int h : d.hidden) {
+    weights += static_cast<double>(in + 1) * h;
+    in = h;
+  }
+  weights += static_cast<double>(in + 1) * 3;
+  const double updates = std::max(0.0, static_cast<double>(d.steps - d.learning_starts)) / std::max(1, d.train_every);
+  // An update: forward and backward over the batch for the online net, forward for the
+  // target (≈ 4 multiply-adds per weight per sample); acting and evaluation: one forward.
+  return updates * d.batch_size * weights * 4 + (static_cast<double>(d.steps) +
+                                                 static_cast<double>(eval_tracks) * eval_max_steps) * weights;
+}
+
+Status CheckDqnWork(const dqn::DqnConfig& d, int eval_tracks, int eval_max_steps, const JobLimits& limits) {
+  if (auto s = CheckEnvSense(d.env, "dqn.env", limits); !s) return s;
+  const double work = DqnWork(d, eval_tracks, eval_max_steps);
+  if (work > limits.max_train_work) {
+    std::string layers;
+    for (int h : d.hidden) layers += (layers.empty() ? "" : "-") + std::to_string(h);
+    return OverLimit("dqn.steps",
+                     fmt::format("training would take about {:.3g} multiply-adds ({} dqn.steps, batch {}, hidden "
+                                 "layers {}), over this server's cap of {:.3g} (--max-train-work); lower dqn.steps, "
+                                 "dqn.batch_size or dqn.hidden",
+                                 work, d.steps, d.batch_size, layers, limits.max_train_work));
+  }
+  // A transition: two observations of ≤ 11 floats, action, reward, flags (≈ 100 B), per
+  // stacked frame.
+  const double replay = static_cast<double>(d.replay_capacity) * 100 * d.frame_stack;
+  if (replay > static_cast<double>(limits.max_replay_bytes)) {
+    return OverLimit("dqn.replay_capacity",
+                     fmt::format("a replay buffer of {} transitions takes about {:.3g} bytes, over this server's cap "
+                                 "of {} bytes", d.replay_capacity, replay, limits.max_replay_bytes));
+  }
+  return {};
+}
+
+nlohmann::json LimitsJson(const JobLimits& l) {
+  return {{"tracks_count", l.max_tracks},
+          {"rewards_per_job", l.max_rewards},
+          {"mcts_iterations", l.max_iterations},
+          {"mcts_depth", l.max_rollout_depth},
+          {"env_max_steps", l.max_episode_steps},
+          {"dqn_steps", l.max_train_steps},
+          {"tune_budget", l.max_tune_evaluations},
+          {"sim_steps_per_job", l.max_sim_steps},
+          {"train_work_per_job", l.max_train_work},
+          {"track_points", l.max_track_points},
+          {"replay_bytes", l.max_replay_bytes},
+          {"artifact_bytes", l.max_artifact_bytes}};
+}
+
+}  // namespace ra::service
