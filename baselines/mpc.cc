@@ -275,8 +275,8 @@ Result<MpcResult> SolveReceding(const MpcProblem& p, const MpcConfig& c,
 
 Result<MpcResult> SolveMpc(const MpcProblem& problem, const MpcConfig& config,
                            const RunControl& control) {
-  if (auto s = config.Validate(); !s) return std::unexpected(s.error());
-  if (auto s = problem.env.Validate(); !s) return std::unexpected(s.error());
+  RA_TRY(config.Validate());
+  RA_TRY(problem.env.Validate());
   if (problem.track == nullptr || problem.track->size() < 2) {
     return MakeError(ErrorKind::kInvalidArgument, "no_track", "the MPC needs a track");
   }

@@ -84,7 +84,7 @@ Result<MpcConfig> MpcConfigFromJson(const nlohmann::json& j, const MpcConfig& ba
   if (s) s = r.Integer("anchor_rounds", c.anchor_rounds);
   if (s) s = r.Number("anchor_tolerance", c.anchor_tolerance);
   if (s) s = r.RejectUnknown();
-  if (!s) return std::unexpected(s.error());
+  RA_TRY(s);
   if (mode == "full") {
     c.mode = MpcMode::kFull;
   } else if (mode == "receding") {
@@ -100,7 +100,7 @@ Result<MpcConfig> MpcConfigFromJson(const nlohmann::json& j, const MpcConfig& ba
     return FieldError(F("objective"),
                       "must be \"tracking\" or \"reward\", got \"" + objective + "\"");
   }
-  if (auto v = c.Validate(); !v) return std::unexpected(v.error());
+  RA_TRY(c.Validate());
   return c;
 }
 

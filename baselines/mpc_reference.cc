@@ -12,7 +12,7 @@ Result<MpcReference> SolveReference(const sim::EnvConfig& env, std::uint64_t see
                                     const std::vector<ReferenceCandidate>& candidates,
                                     const ReferenceOptions& options,
                                     const RunControl& control) {
-  if (auto s = options.config.Validate(); !s) return std::unexpected(s.error());
+  RA_TRY(options.config.Validate());
   if (tracks < 1) return FieldError("tracks", "must be >= 1");
   MpcReference out;
   out.config = options.config;
@@ -32,25 +32,23 @@ Result<MpcReference> SolveReference(const sim::EnvConfig& env, std::uint64_t see
     row.returns.assign(candidates.size(), nan);
     MpcConfig tracking = options.config;
     tracking.objective = MpcObjective::kTracking;
-    auto t = SolveMpc({track, env, nullptr, scored}, tracking, control);
-    if (!t) return std::unexpected(t.error());
-    row.tracking_status = t->status;
-    row.steps_in_lane = t->steps_in_lane;
-    row.solve_s += t->solve_s;
+    RA_ASSIGN_OR_RETURN(auto t, SolveMpc({track, env, nullptr, scored}, tracking, control));
+    row.tracking_status = t.status;
+    row.steps_in_lane = t.steps_in_lane;
+    row.solve_s += t.solve_s;
     // A trajectory counts when it is what the solver converged to and stays in the lane.
-    const bool tracking_ok = solvers::Converged(t->status) && !t->left_lane;
+    const bool tracking_ok = solvers::Converged(t.status) && !t.left_lane;
     for (std::size_t c = 0; c < candidates.size(); ++c) {
-      if (tracking_ok) row.returns[c] = t->returns[c].second;
+      if (tracking_ok) row.returns[c] = t.returns[c].second;
       if (!options.reward_objective) continue;
       if (control.Cancelled()) return MakeError(ErrorKind::kCancelled, "cancelled", "cancelled");
       MpcConfig rc = options.config;
       rc.objective = MpcObjective::kReward;
-      auto r = SolveMpc({track, env, candidates[c].reward, scored}, rc, control);
-      if (!r) return std::unexpected(r.error());
-      row.solve_s += r->solve_s;
-      row.statuses.emplace_back(solvers::SolveStatusName(r->status));
-      if (solvers::Converged(r->status) && !r->left_lane) {
-        const double v = r->returns[c].second;
+      RA_ASSIGN_OR_RETURN(auto r, SolveMpc({track, env, candidates[c].reward, scored}, rc, control));
+      row.solve_s += r.solve_s;
+      row.statuses.emplace_back(solvers::SolveStatusName(r.status));
+      if (solvers::Converged(r.status) && !r.left_lane) {
+        const double v = r.returns[c].second;
         if (std::isnan(row.returns[c]) || v > row.returns[c]) row.returns[c] = v;
       }
       control.Progress(static_cast<double>(i * solves_per_track + 2 + static_cast<int>(c)) /

@@ -234,9 +234,17 @@ FeasibilityResult Plan(const World& w, const FeasibilityConfig& c) {
   const ob::PlannerStatus status = planner->solve(ptc);
   out.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   out.iterations = calls;
-  out.status = status.asString();
+  out.detail = status.asString();
   out.feasible = status == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution();
-  if (!out.feasible && out.time_s >= c.time_limit_s) out.status = "timeout (" + out.status + ")";
+  if (out.feasible) {
+    out.status = FeasibilityStatus::kFeasible;
+  } else if (out.time_s >= c.time_limit_s) {
+    out.status = FeasibilityStatus::kTimeout;
+  } else if (calls > cap) {
+    out.status = FeasibilityStatus::kIterationLimit;
+  } else {
+    out.status = FeasibilityStatus::kFailed;
+  }
   oc::PlannerData data(si);
   planner->getPlannerData(data);
   out.tree_states = static_cast<int>(data.numVertices());
@@ -289,37 +297,48 @@ Result<FeasibilityConfig> FeasibilityConfigFromJson(const nlohmann::json& j,
   if (s) s = r.Number("selection_radius", c.selection_radius);
   if (s) s = r.Number("pruning_radius", c.pruning_radius);
   if (s) s = r.RejectUnknown();
-  if (!s) return std::unexpected(s.error());
-  if (auto v = c.Validate(); !v) return std::unexpected(v.error());
+  RA_TRY(s);
+  RA_TRY(c.Validate());
   return c;
 }
 
-FeasibilityResult CheckFeasibility(std::shared_ptr<const sim::Track> track,
-                                   const sim::EnvConfig& env, const FeasibilityConfig& config) {
-  FeasibilityResult out;
-  if (track == nullptr || track->size() < 2 || !config.Validate() || !env.Validate()) {
-    out.status = "failed: invalid input";
-    return out;
+std::string_view FeasibilityStatusName(FeasibilityStatus status) {
+  switch (status) {
+    case FeasibilityStatus::kFeasible: return "feasible";
+    case FeasibilityStatus::kTimeout: return "timeout";
+    case FeasibilityStatus::kIterationLimit: return "iteration_limit";
+    case FeasibilityStatus::kFailed: return "failed";
   }
+  return "failed";
+}
+
+Result<FeasibilityResult> CheckFeasibility(std::shared_ptr<const sim::Track> track,
+                                           const sim::EnvConfig& env, const FeasibilityConfig& config) {
+  if (track == nullptr || track->size() < 2) {
+    return MakeError(ErrorKind::kInvalidArgument, "invalid_track", "the feasibility check needs a track");
+  }
+  RA_TRY(config.Validate());
+  RA_TRY(env.Validate());
   InitOmplOnce();
   const double end = std::min(config.distance + 10.0, track->length() - env.lookahead);
   const World world{track, env, {env.speed, env.lf, env.lr, env.dt}, config.distance, end};
   if (config.distance > end) {
-    out.status = "failed: the track is shorter than the distance";
-    return out;
+    return FieldError("feasible.distance", "the track is shorter than the distance");
   }
+  FeasibilityResult out;
   try {
     return Plan(world, config);
   } catch (const std::exception& e) {
-    out.status = std::string("failed: ") + e.what();
+    out.detail = e.what();
   } catch (...) {
-    out.status = "failed: unknown exception";
+    out.detail = "unknown exception";
   }
   return out;
 }
 
 nlohmann::json ToJson(const FeasibilityResult& r, bool path) {
-  nlohmann::json j = {{"feasible", r.feasible},       {"status", r.status},
+  nlohmann::json j = {{"feasible", r.feasible},       {"status", FeasibilityStatusName(r.status)},
+                      {"detail", r.detail},
                       {"time_s", r.time_s},           {"reached_s", r.reached_s},
                       {"tree_states", r.tree_states}, {"iterations", r.iterations}};
   if (path) {

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -50,9 +51,20 @@ struct FeasiblePathPoint {
   int steps;                     // steps the control is held
 };
 
+// How a search ended (OMPL's PlannerStatus, reduced to what a caller acts on).
+enum class FeasibilityStatus {
+  kFeasible,        // an exact solution: reached s >= distance with every state in the lane
+  kTimeout,         // stopped at the time limit first (the best approximate path is kept)
+  kIterationLimit,  // stopped at the iteration cap first (likewise)
+  kFailed,          // the planner stopped for another reason or threw: see detail
+};
+
+std::string_view FeasibilityStatusName(FeasibilityStatus status);
+
 struct FeasibilityResult {
-  bool feasible = false;       // reached s >= distance with every state in the lane
-  std::string status;          // "exact solution", "approximate solution", "timeout", ...
+  FeasibilityStatus status = FeasibilityStatus::kFailed;
+  bool feasible = false;       // status == kFeasible
+  std::string detail;          // OMPL's own words ("Exact solution", ...) or the exception text
   double time_s = 0;           // planner time until it stopped (first solution), s
   double reached_s = 0;        // largest arc length of the returned path, m
   int tree_states = 0;         // states in the planner's tree when it stopped
@@ -60,8 +72,10 @@ struct FeasibilityResult {
   std::vector<FeasiblePathPoint> path;  // exact or best approximate path
 };
 
-// Never throws (OMPL errors become status "failed: ...").
-FeasibilityResult CheckFeasibility(std::shared_ptr<const sim::Track> track,
+// An error for input it cannot search (an invalid config or env, a track shorter than
+// the distance); otherwise how the search ended. Never throws: an exception inside OMPL
+// is status kFailed with its text.
+Result<FeasibilityResult> CheckFeasibility(std::shared_ptr<const sim::Track> track,
                                    const sim::EnvConfig& env, const FeasibilityConfig& config);
 
 nlohmann::json ToJson(const FeasibilityResult& result, bool path = true);

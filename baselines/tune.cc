@@ -83,11 +83,10 @@ Status TuneConfig::Validate() const {
 }
 
 Result<std::string> RewriteParams(std::string_view source, const reward::ParamOverrides& values) {
-  auto compiled = reward::Compile(source);
-  if (!compiled) return std::unexpected(compiled.error());
+  RA_ASSIGN_OR_RETURN(auto compiled, reward::Compile(source));
   // Replace from the end so earlier offsets stay valid.
   std::vector<std::pair<std::size_t, std::pair<std::size_t, std::string>>> edits;
-  for (const reward::ParamInfo& p : compiled->Params()) {
+  for (const reward::ParamInfo& p : compiled.Params()) {
     auto it = values.find(p.name);
     if (it == values.end()) continue;
     std::size_t pos = OffsetOf(source, p.span) + p.name.size();
@@ -111,13 +110,12 @@ Result<std::string> RewriteParams(std::string_view source, const reward::ParamOv
 
 Result<TuneResult> Tune(std::string_view source, const TuneConfig& config,
                         const RunControl& control) {
-  if (auto s = config.Validate(); !s) return std::unexpected(s.error());
-  auto base = reward::Compile(source);
-  if (!base) return std::unexpected(base.error());
+  RA_TRY(config.Validate());
+  RA_ASSIGN_OR_RETURN(auto base, reward::Compile(source));
   const auto start_time = std::chrono::steady_clock::now();
   TuneResult result;
   std::vector<double> x0;
-  for (const reward::ParamInfo& p : base->Params()) {
+  for (const reward::ParamInfo& p : base.Params()) {
     if (!p.has_range || !(p.hi > p.lo)) continue;
     result.names.push_back(p.name);
     result.lo.push_back(p.lo);
@@ -190,9 +188,8 @@ Result<TuneResult> Tune(std::string_view source, const TuneConfig& config,
   }
   reward::ParamOverrides best;
   for (std::size_t i = 0; i < result.names.size(); ++i) best[result.names[i]] = result.best.x[i];
-  auto rewritten = RewriteParams(source, best);
-  if (!rewritten) return std::unexpected(rewritten.error());
-  result.rewritten_source = std::move(*rewritten);
+  RA_ASSIGN_OR_RETURN(auto rewritten, RewriteParams(source, best));
+  result.rewritten_source = std::move(rewritten);
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   return result;
 }

@@ -60,7 +60,7 @@ void BM_OmplFirstSolution(benchmark::State& state) {
   baselines::FeasibilityConfig config;
   config.distance = static_cast<double>(state.range(0));
   baselines::FeasibilityResult last;
-  for (auto _ : state) last = baselines::CheckFeasibility(track, env, config);
+  for (auto _ : state) last = baselines::CheckFeasibility(track, env, config).value();
   state.counters["found"] = last.feasible;
   state.counters["first_solution_s"] = last.time_s;
   state.counters["tree_states"] = last.tree_states;

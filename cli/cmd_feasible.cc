@@ -33,7 +33,12 @@ int RunFeasible(const FeasibleArgs& a) {
     return kExitUsage;
   }
   auto track = std::make_shared<const sim::Track>(sim::Track::Generate(a.seed, *env));
-  const baselines::FeasibilityResult r = baselines::CheckFeasibility(track, *env, a.config);
+  const auto checked = baselines::CheckFeasibility(track, *env, a.config);
+  if (!checked) {
+    std::fprintf(stderr, "error: %s\n", Describe(checked.error()).c_str());
+    return kExitFailure;
+  }
+  const baselines::FeasibilityResult& r = *checked;
   if (a.json) {
     nlohmann::json j = baselines::ToJson(r);
     j["seed"] = a.seed;
@@ -43,14 +48,14 @@ int RunFeasible(const FeasibleArgs& a) {
   } else {
     std::printf("%s", fmt::format("seed {}  distance {} m\n"
                                   "feasible     {}\n"
-                                  "status       {}\n"
+                                  "status       {} ({})\n"
                                   "reached      {:.1f} m\n"
                                   "time         {:.3f} s, {} tree states\n",
-                                  a.seed, a.config.distance, r.feasible ? "yes" : "no", r.status,
+                                  a.seed, a.config.distance, r.feasible ? "yes" : "no",
+                                  baselines::FeasibilityStatusName(r.status), r.detail,
                                   r.reached_s, r.time_s, r.tree_states)
                           .c_str());
   }
-  if (r.status.starts_with("failed")) return kExitFailure;
   return r.feasible ? kExitOk : kExitFailure;
 }
 

@@ -41,9 +41,8 @@ int Usage(const std::string& message) {
 
 Result<gate::Rules> ReadRules(const std::string& path) {
   if (path.empty()) return gate::RulesFromJson(nullptr);
-  auto text = ReadInput(path);
-  if (!text) return std::unexpected(text.error());
-  const auto j = nlohmann::json::parse(*text, nullptr, /*allow_exceptions=*/false);
+  RA_ASSIGN_OR_RETURN(auto text, ReadInput(path));
+  const auto j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded()) return MakeError(ErrorKind::kParse, "bad_json", path + ": not valid JSON");
   return gate::RulesFromJson(j);
 }

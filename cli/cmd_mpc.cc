@@ -35,9 +35,8 @@ struct MpcArgs {
 Result<baselines::MpcConfig> ResolveConfig(const MpcArgs& a) {
   baselines::MpcConfig c;
   if (!a.config_file.empty()) {
-    auto text = ReadInput(a.config_file);
-    if (!text) return std::unexpected(text.error());
-    const auto j = nlohmann::json::parse(*text, nullptr, false);
+    RA_ASSIGN_OR_RETURN(auto text, ReadInput(a.config_file));
+    const auto j = nlohmann::json::parse(text, nullptr, false);
     if (j.is_discarded()) return MakeError(ErrorKind::kParse, "bad_json", a.config_file + ": not valid JSON");
     auto parsed = baselines::MpcConfigFromJson(j);
     if (!parsed) return parsed;
@@ -49,7 +48,7 @@ Result<baselines::MpcConfig> ResolveConfig(const MpcArgs& a) {
   if (a.horizon) c.horizon = *a.horizon;
   if (a.time_limit) c.time_limit_s = *a.time_limit;
   if (a.quantize) c.quantize = true;
-  if (auto v = c.Validate(); !v) return std::unexpected(v.error());
+  RA_TRY(c.Validate());
   return c;
 }
 

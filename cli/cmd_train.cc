@@ -45,9 +45,8 @@ struct TrainArgs {
 Result<dqn::DqnConfig> ResolveConfig(const TrainArgs& a) {
   dqn::DqnConfig config;
   if (!a.config_file.empty()) {
-    auto text = ReadInput(a.config_file);
-    if (!text) return std::unexpected(text.error());
-    const auto j = nlohmann::json::parse(*text, nullptr, /*allow_exceptions=*/false);
+    RA_ASSIGN_OR_RETURN(auto text, ReadInput(a.config_file));
+    const auto j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
     if (j.is_discarded()) return MakeError(ErrorKind::kParse, "bad_json", a.config_file + ": not valid JSON");
     auto parsed = dqn::DqnConfigFromJson(j);
     if (!parsed) return parsed;
@@ -55,9 +54,8 @@ Result<dqn::DqnConfig> ResolveConfig(const TrainArgs& a) {
   }
   // --env/--speed/--max-steps override the config file's env only when given.
   if (!a.env.env_file.empty()) {
-    auto env = a.env.Resolve();
-    if (!env) return std::unexpected(env.error());
-    config.env = *env;
+    RA_ASSIGN_OR_RETURN(auto env, a.env.Resolve());
+    config.env = env;
   }
   if (a.env.speed) config.env.speed = *a.env.speed;
   if (a.env.max_steps) config.env.max_steps = *a.env.max_steps;
@@ -65,7 +63,7 @@ Result<dqn::DqnConfig> ResolveConfig(const TrainArgs& a) {
   if (a.seed) config.seed = *a.seed;
   if (a.double_dqn) config.double_dqn = true;
   if (a.frame_stack) config.frame_stack = *a.frame_stack;
-  if (auto v = config.Validate(); !v) return std::unexpected(v.error());
+  RA_TRY(config.Validate());
   return config;
 }
 

@@ -13,9 +13,8 @@ void EnvOptions::Add(CLI::App& sub) {
 Result<sim::EnvConfig> EnvOptions::Resolve() const {
   sim::EnvConfig config;
   if (!env_file.empty()) {
-    auto text = ReadInput(env_file);
-    if (!text) return std::unexpected(text.error());
-    const auto j = nlohmann::json::parse(*text, nullptr, /*allow_exceptions=*/false);
+    RA_ASSIGN_OR_RETURN(auto text, ReadInput(env_file));
+    const auto j = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
     if (j.is_discarded()) {
       return MakeError(ErrorKind::kParse, "bad_json", env_file + ": not valid JSON");
     }
@@ -25,7 +24,7 @@ Result<sim::EnvConfig> EnvOptions::Resolve() const {
   }
   if (speed) config.speed = *speed;
   if (max_steps) config.max_steps = *max_steps;
-  if (auto v = config.Validate(); !v) return std::unexpected(v.error());
+  RA_TRY(config.Validate());
   return config;
 }
 

@@ -10,9 +10,8 @@ Result<std::vector<NamedReward>> LoadRewards(const std::vector<std::string>& pat
                                              double smooth_epsilon) {
   std::vector<NamedReward> out;
   for (const std::string& path : paths) {
-    auto text = ReadInput(path);
-    if (!text) return std::unexpected(text.error());
-    auto compiled = reward::Compile(*text, {}, {.smooth_epsilon = smooth_epsilon});
+    RA_ASSIGN_OR_RETURN(auto text, ReadInput(path));
+    auto compiled = reward::Compile(text, {}, {.smooth_epsilon = smooth_epsilon});
     if (!compiled) {
       Error e = compiled.error();
       e.message = path + ":" + std::to_string(e.span.line) + ":" + std::to_string(e.span.col) +
@@ -20,7 +19,7 @@ Result<std::vector<NamedReward>> LoadRewards(const std::vector<std::string>& pat
       return std::unexpected(e);
     }
     const std::string stem = path == "-" ? "stdin" : std::filesystem::path(path).stem().string();
-    out.push_back({stem, *text, std::make_shared<const reward::CompiledReward>(std::move(*compiled))});
+    out.push_back({stem, text, std::make_shared<const reward::CompiledReward>(std::move(*compiled))});
   }
   return out;
 }

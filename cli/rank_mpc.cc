@@ -7,8 +7,7 @@ Status AttachMpcReference(nlohmann::json& report_json, const mcts::RankReport& r
                           const baselines::ReferenceOptions& options,
                           const RunControl& control) {
   const mcts::RankConfig& rc = report.config;
-  auto reference = baselines::SolveReference(rc.env, rc.seed0, rc.tracks, candidates, options, control);
-  if (!reference) return std::unexpected(reference.error());
+  RA_ASSIGN_OR_RETURN(auto reference, baselines::SolveReference(rc.env, rc.seed0, rc.tracks, candidates, options, control));
   auto index_of = [&candidates](const std::string& name) {
     for (std::size_t i = 0; i < candidates.size(); ++i) {
       if (candidates[i].name == name) return static_cast<int>(i);
@@ -20,10 +19,10 @@ Status AttachMpcReference(nlohmann::json& report_json, const mcts::RankReport& r
       const sim::PolicyStats& stats = report.ranking[r].stats;
       const int c = index_of(stats.name);
       if (c < 0) continue;
-      report_json["ranking"][r]["mpc"] = baselines::ToJson(baselines::CompareToReference(*reference, c, stats));
+      report_json["ranking"][r]["mpc"] = baselines::ToJson(baselines::CompareToReference(reference, c, stats));
     }
   }
-  report_json["mpc_reference"] = baselines::ToJson(*reference);
+  report_json["mpc_reference"] = baselines::ToJson(reference);
   return {};
 }
 

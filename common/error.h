@@ -5,6 +5,7 @@
 #include <expected>
 #include <string>
 #include <string_view>
+#include <utility>
 
 namespace ra {
 
@@ -50,3 +51,24 @@ std::string_view ErrorKindName(ErrorKind kind);
 std::string Describe(const Error& error);
 
 }  // namespace ra
+
+// Propagation (Abseil's RETURN_IF_ERROR / ASSIGN_OR_RETURN), in a function that returns
+// a Result or a Status:
+//   RA_TRY(expr);                       returns expr's error when it failed
+//   RA_ASSIGN_OR_RETURN(auto x, expr);  returns expr's error, or declares x = its value
+// expr may be a Result<T> of any T; x is the value itself (not a Result).
+#define RA_TRY(expr)                                                                \
+  do {                                                                              \
+    if (auto&& ra_try_result_ = (expr); !ra_try_result_) {                          \
+      return std::unexpected(ra_try_result_.error());                               \
+    }                                                                               \
+  } while (0)
+
+#define RA_ASSIGN_OR_RETURN(decl, expr) \
+  RA_ASSIGN_OR_RETURN_IMPL_(RA_ERROR_CONCAT_(ra_result_, __LINE__), decl, expr)
+#define RA_ASSIGN_OR_RETURN_IMPL_(tmp, decl, expr)             \
+  auto tmp = (expr);                                           \
+  if (!tmp) return std::unexpected(std::move(tmp).error());    \
+  decl = std::move(*tmp)
+#define RA_ERROR_CONCAT_(a, b) RA_ERROR_CONCAT_INNER_(a, b)
+#define RA_ERROR_CONCAT_INNER_(a, b) a##b

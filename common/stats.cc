@@ -32,7 +32,7 @@ double SampleStdDev(std::span<const double> xs) {
 }
 
 double TQuantile975(int df) {
-  RA_CHECK(df >= 1);
+  RA_CHECK_GE(df, 1);
   // Exact table for small df; above it the Cornish-Fisher expansion around the normal
   // quantile is accurate to < 1e-4.
   static constexpr std::array<double, 30> kTable = {
@@ -60,7 +60,7 @@ double NormalUpperQuantile(double p) {
 }
 
 double TUpperQuantile(double p, int df) {
-  RA_CHECK(df >= 1);
+  RA_CHECK_GE(df, 1);
   const double z = NormalUpperQuantile(p);
   const double n = df;
   const double z3 = z * z * z, z5 = z3 * z * z, z7 = z5 * z * z;
@@ -77,7 +77,7 @@ Interval95 MeanCI95(std::span<const double> xs) {
 }
 
 PairedComparison PairedTest(std::span<const double> a, std::span<const double> b) {
-  RA_CHECK(a.size() == b.size());
+  RA_CHECK_EQ(a.size(), b.size());
   std::vector<double> diff(a.size());
   for (std::size_t i = 0; i < a.size(); ++i) diff[i] = a[i] - b[i];
   PairedComparison out;
@@ -92,7 +92,7 @@ PairedComparison PairedTest(std::span<const double> a, std::span<const double> b
 PairedComparison PairedTestAt(std::span<const double> a, std::span<const double> b, double level) {
   RA_CHECK(level >= 0.5 && level <= 0.999);
   if (level == 0.95) return PairedTest(a, b);
-  RA_CHECK(a.size() == b.size());
+  RA_CHECK_EQ(a.size(), b.size());
   std::vector<double> diff(a.size());
   for (std::size_t i = 0; i < a.size(); ++i) diff[i] = a[i] - b[i];
   PairedComparison out;

@@ -10,8 +10,8 @@ Adam::Adam(std::size_t params, const AdamConfig& config)
     : config_(config), m_(params, 0.0f), v_(params, 0.0f) {}
 
 void Adam::Step(std::span<float> params, std::span<const float> grad) {
-  RA_CHECK(params.size() == static_cast<std::size_t>(m_.size()));
-  RA_CHECK(grad.size() == params.size());
+  RA_CHECK_EQ(params.size(), static_cast<std::size_t>(m_.size()));
+  RA_CHECK_EQ(grad.size(), params.size());
   ++t_;
   const auto n = static_cast<Eigen::Index>(params.size());
   MapVector p(params.data(), n);

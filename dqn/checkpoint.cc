@@ -88,7 +88,7 @@ std::string SerializeCheckpoint(const Checkpoint& cp) {
                                {"training", cp.training}};
   // Invalid UTF-8 in a reward name must not abort the save: replace it.
   const std::string meta_text = meta.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-  RA_CHECK(meta_text.size() <= kMaxMetaBytes);
+  RA_CHECK_LE(meta_text.size(), kMaxMetaBytes);
   std::string out;
   out.reserve(64 + meta_text.size() + 4 * cp.network.ParamCount());
   out.append(kCheckpointMagic);

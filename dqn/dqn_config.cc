@@ -155,9 +155,8 @@ Result<DqnConfig> DqnConfigFromJson(const nlohmann::json& j, const DqnConfig& ba
     }
   }
   if (auto it = j.find("env"); it != j.end()) {
-    auto env = sim::EnvConfigFromJson(*it, c.env);
-    if (!env) return std::unexpected(env.error());
-    c.env = *env;
+    RA_ASSIGN_OR_RETURN(auto env, sim::EnvConfigFromJson(*it, c.env));
+    c.env = env;
   }
   JsonReader r(j, kPrefix);
   Status s;
@@ -189,8 +188,8 @@ Result<DqnConfig> DqnConfigFromJson(const nlohmann::json& j, const DqnConfig& ba
   if (s) s = r.Integer("steps", c.steps);
   if (s) s = r.Unsigned("seed", c.seed);
   integer("curve_every", c.curve_every);
-  if (!s) return std::unexpected(s.error());
-  if (auto v = c.Validate(); !v) return std::unexpected(v.error());
+  RA_TRY(s);
+  RA_TRY(c.Validate());
   return c;
 }
 

@@ -103,13 +103,12 @@ Result<sim::PolicyStats> Evaluate(std::shared_ptr<const Mlp> net, std::string na
   if (!IsEvaluationSeedRange(plan.seed0, static_cast<std::uint64_t>(plan.tracks))) {
     return FieldError("seed0", "evaluation seeds must lie below 2^63 (training tracks use the top bit)");
   }
-  if (auto v = plan.env.Validate(); !v) return std::unexpected(v.error());
+  RA_TRY(plan.env.Validate());
   const auto start = std::chrono::steady_clock::now();
-  auto episodes = sim::RunEpisodes([net] { return std::make_unique<DqnPolicy>(net); },
-                                   std::move(reward), plan, control);
-  if (!episodes) return std::unexpected(episodes.error());
+  RA_ASSIGN_OR_RETURN(auto episodes, sim::RunEpisodes([net] { return std::make_unique<DqnPolicy>(net); },
+                                   std::move(reward), plan, control));
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return sim::Summarize(std::move(name), *episodes, wall);
+  return sim::Summarize(std::move(name), episodes, wall);
 }
 
 }  // namespace ra::dqn

@@ -24,13 +24,13 @@ class FrameStack {
 
   // All k slots become `frame` (the first observation of an episode).
   void Reset(std::span<const float> frame) {
-    RA_CHECK(static_cast<int>(frame.size()) == shape_.FrameSize());
+    RA_CHECK_EQ(static_cast<int>(frame.size()), shape_.FrameSize());
     for (int f = 0; f < shape_.frame_stack; ++f) std::copy(frame.begin(), frame.end(), Slot(f));
   }
 
   // Drops the oldest frame and appends `frame` as the current one.
   void Push(std::span<const float> frame) {
-    RA_CHECK(static_cast<int>(frame.size()) == shape_.FrameSize());
+    RA_CHECK_EQ(static_cast<int>(frame.size()), shape_.FrameSize());
     const auto width = static_cast<std::size_t>(shape_.FrameSize());
     std::copy(data_.begin() + static_cast<std::ptrdiff_t>(width),
               data_.begin() + static_cast<std::ptrdiff_t>(width) * shape_.frame_stack, data_.begin());

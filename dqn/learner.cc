@@ -25,7 +25,7 @@ Learner::Learner(const DqnConfig& config, Rng& init_rng)
 
 UpdateStats Learner::Update(const ReplayBatch& batch) {
   const int n = batch.size();
-  RA_CHECK(n == config_.batch_size);
+  RA_CHECK_EQ(n, config_.batch_size);
   const auto gamma = static_cast<float>(config_.gamma);
   const auto delta = static_cast<float>(config_.huber_delta);
 

@@ -9,7 +9,7 @@
 namespace ra::dqn {
 
 Mlp::Mlp(std::vector<int> sizes) : sizes_(std::move(sizes)) {
-  RA_CHECK(sizes_.size() >= 2);
+  RA_CHECK_GE(sizes_.size(), std::size_t{2});
   std::size_t total = 0;
   for (int l = 0; l + 1 < static_cast<int>(sizes_.size()); ++l) {
     const auto in = static_cast<std::size_t>(sizes_[static_cast<std::size_t>(l)]);
@@ -43,13 +43,13 @@ MapConstVector Mlp::b(int l) const {
 }
 
 MapMatrix Mlp::W(int l, std::span<float> flat) const {
-  RA_CHECK(flat.size() == ParamCount());
+  RA_CHECK_EQ(flat.size(), ParamCount());
   const auto i = static_cast<std::size_t>(l);
   return {flat.data() + offsets_[i], sizes_[i + 1], sizes_[i]};
 }
 
 MapVector Mlp::b(int l, std::span<float> flat) const {
-  RA_CHECK(flat.size() == ParamCount());
+  RA_CHECK_EQ(flat.size(), ParamCount());
   const auto i = static_cast<std::size_t>(l);
   return {flat.data() + offsets_[i] + static_cast<std::size_t>(sizes_[i + 1] * sizes_[i]),
           sizes_[i + 1]};
@@ -81,7 +81,7 @@ void BatchWorkspace::Resize(const Mlp& net, int batch_size) {
 
 void Forward(const Mlp& net, BatchWorkspace& ws) {
   const int layers = net.NumLayers();
-  RA_CHECK(static_cast<int>(ws.act.size()) == layers + 1);
+  RA_CHECK_EQ(static_cast<int>(ws.act.size()), layers + 1);
   for (int l = 0; l < layers; ++l) {
     const MapConstMatrix in = std::as_const(ws.act[static_cast<std::size_t>(l)]).map();
     MapMatrix out = ws.act[static_cast<std::size_t>(l) + 1].map();
@@ -114,7 +114,7 @@ void ActWorkspace::Resize(const Mlp& net) {
 }
 
 std::span<const float> ForwardOne(const Mlp& net, std::span<const float> input, ActWorkspace& ws) {
-  RA_CHECK(static_cast<int>(input.size()) == net.InputSize());
+  RA_CHECK_EQ(static_cast<int>(input.size()), net.InputSize());
   bool fits = ws.act.size() == net.sizes().size();
   for (std::size_t l = 0; fits && l < ws.act.size(); ++l) {
     fits = ws.act[l].size() == static_cast<std::size_t>(net.sizes()[l]);

@@ -28,8 +28,8 @@ ReplayBuffer::ReplayBuffer(int capacity, int obs_size)
 
 void ReplayBuffer::Add(std::span<const float> obs, int action, float reward,
                        std::span<const float> next_obs, bool terminal) {
-  RA_CHECK(static_cast<int>(obs.size()) == obs_size_);
-  RA_CHECK(static_cast<int>(next_obs.size()) == obs_size_);
+  RA_CHECK_EQ(static_cast<int>(obs.size()), obs_size_);
+  RA_CHECK_EQ(static_cast<int>(next_obs.size()), obs_size_);
   const auto slot = static_cast<std::size_t>(next_);
   std::copy(obs.begin(), obs.end(), obs_.col(next_));
   std::copy(next_obs.begin(), next_obs.end(), next_obs_.col(next_));
@@ -41,8 +41,8 @@ void ReplayBuffer::Add(std::span<const float> obs, int action, float reward,
 }
 
 void ReplayBuffer::Sample(Rng& rng, ReplayBatch& batch) const {
-  RA_CHECK(size_ > 0);
-  RA_CHECK(batch.obs.rows() == obs_size_);
+  RA_CHECK_GT(size_, 0);
+  RA_CHECK_EQ(batch.obs.rows(), obs_size_);
   const int n = batch.size();
   const auto width = static_cast<std::size_t>(obs_size_);
   for (int j = 0; j < n; ++j) {

@@ -57,9 +57,9 @@ Status ValidateEvaluations(const CurveEvaluation& e, std::int64_t steps) {
 
 Result<TrainResult> Train(std::shared_ptr<const reward::RewardFn> reward, const DqnConfig& config,
                           const RunControl& control, const CurveEvaluation& evaluations) {
-  if (auto v = config.Validate(); !v) return std::unexpected(v.error());
+  RA_TRY(config.Validate());
   if (!reward) return MakeError(ErrorKind::kInvalidArgument, "no_reward", "training needs a reward");
-  if (auto v = ValidateEvaluations(evaluations, config.steps); !v) return std::unexpected(v.error());
+  RA_TRY(ValidateEvaluations(evaluations, config.steps));
   const auto start_time = std::chrono::steady_clock::now();
 
   Rng init_rng(StreamSeed(config.seed, kInitStream));
@@ -155,10 +155,9 @@ Result<TrainResult> Train(std::shared_ptr<const reward::RewardFn> reward, const 
       const auto eval_start = std::chrono::steady_clock::now();
       RunControl eval_control;
       eval_control.cancel = control.cancel;
-      auto row = Evaluate(std::make_shared<const Mlp>(learner.online()), evaluations.name, reward,
-                          evaluations.plan, eval_control);
-      if (!row) return std::unexpected(row.error());
-      result.curve.evaluations.push_back({.step = step + 1, .stats = std::move(*row)});
+      RA_ASSIGN_OR_RETURN(auto row, Evaluate(std::make_shared<const Mlp>(learner.online()), evaluations.name, reward,
+                          evaluations.plan, eval_control));
+      result.curve.evaluations.push_back({.step = step + 1, .stats = std::move(row)});
       ++next_eval;
       eval_wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - eval_start).count();
     }

@@ -41,17 +41,15 @@ Result<std::vector<double>> MpcFractions(const GateSide& candidate, const GateCo
   baselines::ReferenceOptions options;
   reward::ParamOverrides overrides;
   for (const auto& p : candidate.reward->Params()) overrides[p.name] = p.value;
-  auto smoothed = reward::Compile(candidate.reward->Source(), overrides,
-                                  reward::CompileOptions{options.config.smooth_epsilon});
-  if (!smoothed) return std::unexpected(smoothed.error());
+  RA_ASSIGN_OR_RETURN(auto smoothed, reward::Compile(candidate.reward->Source(), overrides,
+                                  reward::CompileOptions{options.config.smooth_epsilon}));
   const std::vector<baselines::ReferenceCandidate> refs = {
-      {kCandidate, std::make_shared<const reward::CompiledReward>(std::move(*smoothed))}};
+      {kCandidate, std::make_shared<const reward::CompiledReward>(std::move(smoothed))}};
   const mcts::RankConfig& rc = config.rank;
-  auto reference = baselines::SolveReference(rc.env, rc.seed0, rc.tracks, refs, options, control);
-  if (!reference) return std::unexpected(reference.error());
+  RA_ASSIGN_OR_RETURN(auto reference, baselines::SolveReference(rc.env, rc.seed0, rc.tracks, refs, options, control));
   std::vector<double> out;
-  for (std::size_t i = 0; i < reference->tracks.size() && i < stats.returns.size(); ++i) {
-    const double r_star = reference->tracks[i].returns.empty() ? NAN : reference->tracks[i].returns[0];
+  for (std::size_t i = 0; i < reference.tracks.size() && i < stats.returns.size(); ++i) {
+    const double r_star = reference.tracks[i].returns.empty() ? NAN : reference.tracks[i].returns[0];
     if (std::isfinite(r_star) && r_star > 0) out.push_back(stats.returns[i] / r_star);
   }
   return out;
@@ -75,12 +73,10 @@ Result<GateConfig> GateConfigFromJson(const nlohmann::json& j) {
   mcts::RankConfig base;
   base.tracks = kDefaultGateTracks;
   base.references = false;
-  auto rc = mcts::RankConfigFromJson(rank, base);
-  if (!rc) return std::unexpected(rc.error());
-  if (rc->tracks < 2) return FieldError("tracks.count", "a gate needs at least 2 tracks for its paired test");
-  auto r = RulesFromJson(rules);
-  if (!r) return std::unexpected(r.error());
-  return GateConfig{*rc, *r};
+  RA_ASSIGN_OR_RETURN(auto rc, mcts::RankConfigFromJson(rank, base));
+  if (rc.tracks < 2) return FieldError("tracks.count", "a gate needs at least 2 tracks for its paired test");
+  RA_ASSIGN_OR_RETURN(auto r, RulesFromJson(rules));
+  return GateConfig{rc, r};
 }
 
 nlohmann::json ToJson(const GateConfig& config) {
@@ -101,18 +97,17 @@ Result<GateReport> RunGate(const GateSide& candidate, const GateSide& baseline, 
   rc.adaptive_verify = false;
   const bool mpc = config.rules.min_mpc_fraction.has_value();
   const RunControl rank_control = Scaled(control, 0, mpc ? 0.7 : 1.0);
-  auto ranked = mcts::Rank({{kCandidate, candidate.reward}, {kBaseline, baseline.reward}}, rc, rank_control);
-  if (!ranked) return std::unexpected(ranked.error());
+  RA_ASSIGN_OR_RETURN(auto ranked, mcts::Rank({{kCandidate, candidate.reward}, {kBaseline, baseline.reward}}, rc, rank_control));
   // A reward the planner cannot use (non-finite on some track) gives no figures to judge:
   // an error naming the side and the track, not a verdict.
-  for (const auto& f : ranked->failed) {
+  for (const auto& f : ranked.failed) {
     const std::string side = f.name == kCandidate ? "candidate " + candidate.name : "baseline " + baseline.name;
     return MakeError(ErrorKind::kInvalidArgument, "non_finite_reward",
                      side + ": " + f.error.what + " on track seed " + std::to_string(f.track_seed) + " at step " +
                          std::to_string(f.error.step) + "; the gate cannot judge it");
   }
-  const sim::PolicyStats* cand = Row(*ranked, kCandidate);
-  const sim::PolicyStats* base = Row(*ranked, kBaseline);
+  const sim::PolicyStats* cand = Row(ranked, kCandidate);
+  const sim::PolicyStats* base = Row(ranked, kBaseline);
   if (cand == nullptr || base == nullptr) {
     return MakeError(ErrorKind::kInternal, "gate_rows", "the ranking lost the candidate or the baseline");
   }
@@ -126,18 +121,16 @@ Result<GateReport> RunGate(const GateSide& candidate, const GateSide& baseline, 
   report.measured.baseline = *base;
   report.measured.candidate.name = candidate.name;
   report.measured.baseline.name = baseline.name;
-  auto audit = reward::Audit(*candidate.reward, sim::AuditBoxFor(rc.env));
-  if (!audit) return std::unexpected(audit.error());
-  for (const auto& w : audit->warnings) report.measured.candidate_warnings.push_back(w.code);
+  RA_ASSIGN_OR_RETURN(auto audit, reward::Audit(*candidate.reward, sim::AuditBoxFor(rc.env)));
+  for (const auto& w : audit.warnings) report.measured.candidate_warnings.push_back(w.code);
   if (mpc) {
-    auto fractions = MpcFractions(candidate, config, *cand, Scaled(control, 0.7, 0.3));
-    if (!fractions) return std::unexpected(fractions.error());
-    report.measured.mpc_fractions = std::move(*fractions);
+    RA_ASSIGN_OR_RETURN(auto fractions, MpcFractions(candidate, config, *cand, Scaled(control, 0.7, 0.3)));
+    report.measured.mpc_fractions = std::move(fractions);
     report.measured.mpc_attached = true;
   }
   report.verdict = Evaluate(config.rules, report.measured);
-  report.ranking = mcts::ToJson(*ranked, false);
-  report.sim_steps = ranked->sim_steps;
+  report.ranking = mcts::ToJson(ranked, false);
+  report.sim_steps = ranked.sim_steps;
   report.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
   control.Progress(1.0);
   return report;

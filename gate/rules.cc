@@ -27,9 +27,8 @@ Result<std::optional<double>> NotWorse(const nlohmann::json& value, const std::s
   double level = kDefaultLevel;
   for (const auto& [key, v] : value.items()) {
     if (key != "level") return FieldError(field + "." + key, "unknown key (expected level)");
-    auto l = Threshold(v, field + ".level", 0.5, 0.999);
-    if (!l) return std::unexpected(l.error());
-    level = *l;
+    RA_ASSIGN_OR_RETURN(auto l, Threshold(v, field + ".level", 0.5, 0.999));
+    level = l;
   }
   return std::optional<double>(level);
 }
@@ -71,18 +70,15 @@ Result<Rules> RulesFromJson(const nlohmann::json& j, const std::string& prefix) 
   for (const auto& [key, value] : j.items()) {
     const std::string field = prefix + "." + key;
     if (key == "not_worse") {
-      auto l = NotWorse(value, field);
-      if (!l) return std::unexpected(l.error());
-      r.not_worse_level = *l;
+      RA_ASSIGN_OR_RETURN(auto l, NotWorse(value, field));
+      r.not_worse_level = l;
     } else if (key == "min_success_rate" || key == "max_mean_abs_d" || key == "min_mpc_fraction") {
-      auto t = Threshold(value, field, 0, key == "max_mean_abs_d" ? 100 : 1);
-      if (!t) return std::unexpected(t.error());
+      RA_ASSIGN_OR_RETURN(auto t, Threshold(value, field, 0, key == "max_mean_abs_d" ? 100 : 1));
       (key == "min_success_rate" ? r.min_success_rate
-                                 : key == "max_mean_abs_d" ? r.max_mean_abs_d : r.min_mpc_fraction) = *t;
+                                 : key == "max_mean_abs_d" ? r.max_mean_abs_d : r.min_mpc_fraction) = t;
     } else if (key == "forbid_warnings") {
-      auto codes = WarningCodes(value, field);
-      if (!codes) return std::unexpected(codes.error());
-      r.forbid_warnings = std::move(*codes);
+      RA_ASSIGN_OR_RETURN(auto codes, WarningCodes(value, field));
+      r.forbid_warnings = std::move(codes);
     } else {
       return FieldError(field, "unknown rule (expected not_worse, min_success_rate, max_mean_abs_d, "
                                "min_mpc_fraction, forbid_warnings)");

@@ -87,13 +87,12 @@ Result<RankReport> RankLadder(const std::vector<Candidate>& candidates, const Ra
     level_control.on_progress = [&control, pos, n_levels](double f) {
       control.Progress((pos + f) / n_levels);
     };
-    auto report = Rank(subset, LevelConfig(config, ladder.levels[static_cast<std::size_t>(li)]), level_control,
-                       references);
-    if (!report) return std::unexpected(report.error());
-    wall += report->wall_s;
-    cpu += report->candidate_cpu_s;
-    sim_steps += report->sim_steps;
-    for (const FailedCandidate& f : report->failed) {
+    RA_ASSIGN_OR_RETURN(auto report, Rank(subset, LevelConfig(config, ladder.levels[static_cast<std::size_t>(li)]), level_control,
+                       references));
+    wall += report.wall_s;
+    cpu += report.candidate_cpu_s;
+    sim_steps += report.sim_steps;
+    for (const FailedCandidate& f : report.failed) {
       if (failed_names.insert(f.name).second) failed.push_back(f);
     }
     for (std::size_t c = 0; c < candidates.size(); ++c) {
@@ -102,7 +101,7 @@ Result<RankReport> RankLadder(const std::vector<Candidate>& candidates, const Ra
         active[c] = false;
         continue;
       }
-      const RankedRow* row = FindRow(*report, candidates[c].name);
+      const RankedRow* row = FindRow(report, candidates[c].name);
       out->episodes_run += row->stats.episodes;
       out->sim_steps += row->stats.sim_steps;
       const Interval95 success = WilsonCI95(Successes(row->stats), row->stats.episodes);
@@ -111,7 +110,7 @@ Result<RankReport> RankLadder(const std::vector<Candidate>& candidates, const Ra
         stopped_after[c] = ladder.levels[static_cast<std::size_t>(li)];
       }
     }
-    out->levels[static_cast<std::size_t>(li)] = std::move(*report);
+    out->levels[static_cast<std::size_t>(li)] = std::move(report);
   }
 
   // Curves, areas and the paired bootstrap (the same resampled tracks for everyone).

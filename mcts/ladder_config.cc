@@ -76,9 +76,8 @@ Result<LadderConfig> ParseLadder(std::string_view text) {
     return FieldError("ladder", "expected AXIS=L1,L2,... (e.g. speed=10,20,30), got \"" + std::string(text) + "\"");
   }
   LadderConfig ladder;
-  auto axis = AxisFromName(text.substr(0, eq));
-  if (!axis) return std::unexpected(axis.error());
-  ladder.axis = *axis;
+  RA_ASSIGN_OR_RETURN(auto axis, AxisFromName(text.substr(0, eq)));
+  ladder.axis = axis;
   std::string_view rest = text.substr(eq + 1);
   while (true) {
     const std::size_t comma = rest.find(',');
@@ -92,7 +91,7 @@ Result<LadderConfig> ParseLadder(std::string_view text) {
     if (comma == std::string_view::npos) break;
     rest = rest.substr(comma + 1);
   }
-  if (auto v = ladder.Validate(); !v) return std::unexpected(v.error());
+  RA_TRY(ladder.Validate());
   return ladder;
 }
 
@@ -115,7 +114,7 @@ Result<LadderConfig> LadderConfigFromJson(const nlohmann::json& j) {
   std::string axis;
   Status s = r.String("axis", axis);
   if (s) s = r.Bool("early_stop", ladder.early_stop);
-  if (!s) return std::unexpected(s.error());
+  RA_TRY(s);
   if (!j.contains("axis")) return FieldError("ladder.axis", "is required");
   if (!j.contains("levels") || !j.at("levels").is_array()) {
     return FieldError("ladder.levels", "is required: an array of numbers");
@@ -130,10 +129,9 @@ Result<LadderConfig> LadderConfigFromJson(const nlohmann::json& j) {
       return FieldError("ladder." + it.key(), "unknown key");
     }
   }
-  auto a = AxisFromName(axis);
-  if (!a) return std::unexpected(a.error());
-  ladder.axis = *a;
-  if (auto v = ladder.Validate(); !v) return std::unexpected(v.error());
+  RA_ASSIGN_OR_RETURN(auto a, AxisFromName(axis));
+  ladder.axis = a;
+  RA_TRY(ladder.Validate());
   return ladder;
 }
 

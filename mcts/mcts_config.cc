@@ -86,7 +86,7 @@ Result<MctsConfig> MctsConfigFromJson(const nlohmann::json& j, const MctsConfig&
   std::string rollout(RolloutName(c.rollout));
   if (s) s = r.String("rollout", rollout);
   if (s) s = r.RejectUnknown();
-  if (!s) return std::unexpected(s.error());
+  RA_TRY(s);
   if (budget == "iterations") {
     c.budget = BudgetKind::kIterations;
   } else if (budget == "sim_steps") {
@@ -94,10 +94,9 @@ Result<MctsConfig> MctsConfigFromJson(const nlohmann::json& j, const MctsConfig&
   } else {
     return FieldError("mcts.budget", "must be \"iterations\" or \"sim_steps\", got \"" + budget + "\"");
   }
-  auto policy = RolloutFromName(rollout);
-  if (!policy) return std::unexpected(policy.error());
-  c.rollout = *policy;
-  if (auto v = c.Validate(); !v) return std::unexpected(v.error());
+  RA_ASSIGN_OR_RETURN(auto policy, RolloutFromName(rollout));
+  c.rollout = policy;
+  RA_TRY(c.Validate());
   return c;
 }
 

@@ -246,9 +246,8 @@ Result<std::vector<sim::PolicyStats>> Ranker::References() {
   ticking.on_progress = [this](double) { Tick(); };
   for (const sim::NamedPolicy& ref : references_) {
     const auto start = Clock::now();
-    auto episodes = sim::RunEpisodes(ref.factory, nullptr, plan, ticking);
-    if (!episodes) return std::unexpected(episodes.error());
-    out.push_back(sim::Summarize(ref.name, *episodes, Seconds(start)));
+    RA_ASSIGN_OR_RETURN(auto episodes, sim::RunEpisodes(ref.factory, nullptr, plan, ticking));
+    out.push_back(sim::Summarize(ref.name, episodes, Seconds(start)));
   }
   return out;
 }
@@ -326,9 +325,8 @@ Result<RankReport> Ranker::Run() {
     }
   }
   if (config_.references) {
-    auto refs = References();
-    if (!refs) return std::unexpected(refs.error());
-    report.references = std::move(*refs);
+    RA_ASSIGN_OR_RETURN(auto refs, References());
+    report.references = std::move(refs);
     for (const auto& r : report.references) report.sim_steps += r.sim_steps;
   }
   report.wall_s = Seconds(start);
@@ -340,7 +338,7 @@ Result<RankReport> Ranker::Run() {
 Result<RankReport> Rank(const std::vector<Candidate>& candidates, const RankConfig& config,
                         const RunControl& control,
                         const std::vector<sim::NamedPolicy>& references) {
-  if (auto v = config.Validate(); !v) return std::unexpected(v.error());
+  RA_TRY(config.Validate());
   if (candidates.empty()) {
     return MakeError(ErrorKind::kInvalidArgument, "no_candidates", "at least one candidate is needed");
   }

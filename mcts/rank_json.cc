@@ -55,31 +55,28 @@ Result<RankConfig> RankConfigFromJson(const nlohmann::json& j, const RankConfig&
   RankConfig c = base;
   JsonReader r(j, "");
   if (r.Has("env")) {
-    auto env = sim::EnvConfigFromJson(j.at("env"), c.env);
-    if (!env) return std::unexpected(env.error());
-    c.env = *env;
+    RA_ASSIGN_OR_RETURN(auto env, sim::EnvConfigFromJson(j.at("env"), c.env));
+    c.env = env;
   }
   if (r.Has("mcts")) {
-    auto m = MctsConfigFromJson(j.at("mcts"), c.mcts);
-    if (!m) return std::unexpected(m.error());
-    c.mcts = *m;
+    RA_ASSIGN_OR_RETURN(auto m, MctsConfigFromJson(j.at("mcts"), c.mcts));
+    c.mcts = m;
   }
   if (r.Has("tracks")) {
     JsonReader t(j.at("tracks"), "tracks");
     Status s = t.Unsigned("seed", c.seed0);
     if (s) s = t.Integer("count", c.tracks);
     if (s) s = t.RejectUnknown();
-    if (!s) return std::unexpected(s.error());
+    RA_TRY(s);
   }
   Status s = r.Bool("adaptive", c.adaptive);
   if (s) s = r.Integer("adaptive_round", c.adaptive_round);
   if (s) s = r.Bool("adaptive_verify", c.adaptive_verify);
   if (s) s = r.Bool("references", c.references);
-  if (!s) return std::unexpected(s.error());
+  RA_TRY(s);
   if (r.Has("ladder")) {
-    auto ladder = LadderConfigFromJson(j.at("ladder"));
-    if (!ladder) return std::unexpected(ladder.error());
-    c.ladder = *ladder;
+    RA_ASSIGN_OR_RETURN(auto ladder, LadderConfigFromJson(j.at("ladder")));
+    c.ladder = ladder;
   }
   if (j.is_object()) {
     for (auto it = j.begin(); it != j.end(); ++it) {
@@ -92,7 +89,7 @@ Result<RankConfig> RankConfigFromJson(const nlohmann::json& j, const RankConfig&
   } else {
     return FieldError("(root)", "must be an object");
   }
-  if (auto v = c.Validate(); !v) return std::unexpected(v.error());
+  RA_TRY(c.Validate());
   return c;
 }
 

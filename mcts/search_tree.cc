@@ -24,7 +24,7 @@ int SearchTree::AddChild(int parent, int action, const sim::EnvState& state, dou
   nodes_.push_back(child);
   const int index = size() - 1;
   Node& p = node(parent);
-  RA_CHECK(p.children[static_cast<std::size_t>(action)] == kNoNode);
+  RA_CHECK_EQ(p.children[static_cast<std::size_t>(action)], kNoNode);
   p.children[static_cast<std::size_t>(action)] = index;
   p.expanded += 1;
   return index;

@@ -135,7 +135,7 @@ int UctPlanner::SelectChild(const Node& parent) const {
   }
   // Values are finite (non-finite rewards stop the search before they are backed up),
   // so some child always scores above -inf.
-  RA_CHECK(best != kNoNode);
+  RA_CHECK_NE(best, kNoNode);
   return best;
 }
 
@@ -254,7 +254,7 @@ void UctPlanner::FindRolloutFailure(const sim::EnvState& leaf_state) {
 
 void UctPlanner::FailAt(int node, const char* what) {
   const Node& n = tree_.node(node);
-  RA_CHECK(n.parent != kNoNode);
+  RA_CHECK_NE(n.parent, kNoNode);
   Fail(tree_.node(n.parent).state, n.action, what);
 }
 

@@ -231,9 +231,8 @@ Result<std::string> LadderSvg(const nlohmann::json& doc) {
   }
   std::vector<CandidateLine> lines;
   for (const auto& c : ladder["candidates"]) {
-    auto line = ReadCandidate(c, levels);
-    if (!line) return std::unexpected(line.error());
-    lines.push_back(std::move(*line));
+    RA_ASSIGN_OR_RETURN(auto line, ReadCandidate(c, levels));
+    lines.push_back(std::move(line));
   }
   const std::string axis = StringOr(ladder, "axis", "level");
   const double max_steps = NumberOr(ObjectOr(ObjectOr(doc, "config"), "env"), "max_steps");

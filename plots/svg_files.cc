@@ -23,24 +23,20 @@ Status WriteRankSvgs(const std::string& dir, const nlohmann::json& report, const
   std::filesystem::create_directories(dir, ec);
   if (ec) return MakeError(ErrorKind::kIo, "write_failed", "cannot create " + dir + ": " + ec.message());
   const std::filesystem::path base(dir);
-  auto ranking = RankingSvg(report);
-  if (!ranking) return std::unexpected(ranking.error());
-  if (auto s = WriteSvgFile((base / "ranking.svg").string(), *ranking); !s) return s;
+  RA_ASSIGN_OR_RETURN(auto ranking, RankingSvg(report));
+  if (auto s = WriteSvgFile((base / "ranking.svg").string(), ranking); !s) return s;
   if (report.is_object() && report.contains("ladder")) {
-    auto ladder = LadderSvg(report);
-    if (!ladder) return std::unexpected(ladder.error());
-    if (auto s = WriteSvgFile((base / "ladder.svg").string(), *ladder); !s) return s;
+    RA_ASSIGN_OR_RETURN(auto ladder, LadderSvg(report));
+    if (auto s = WriteSvgFile((base / "ladder.svg").string(), ladder); !s) return s;
   }
   if (pictures.track != nullptr) {
     const std::string svg = TrajectoriesSvg(*pictures.track, pictures.trajectories);
     if (auto s = WriteSvgFile((base / "trajectories.svg").string(), svg); !s) return s;
   }
   if (pictures.tree != nullptr) {
-    auto tree = SelectTree(*pictures.tree, "", nullptr);
-    if (!tree) return std::unexpected(tree.error());
-    auto svg = TreeSvg(*tree, pictures.tree_caption);
-    if (!svg) return std::unexpected(svg.error());
-    if (auto s = WriteSvgFile((base / "tree.svg").string(), *svg); !s) return s;
+    RA_ASSIGN_OR_RETURN(auto tree, SelectTree(*pictures.tree, "", nullptr));
+    RA_ASSIGN_OR_RETURN(auto svg, TreeSvg(tree, pictures.tree_caption));
+    if (auto s = WriteSvgFile((base / "tree.svg").string(), svg); !s) return s;
   }
   return {};
 }

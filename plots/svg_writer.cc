@@ -159,7 +159,7 @@ void SvgWriter::Open(std::string_view tag, const Attrs& attrs) {
 }
 
 void SvgWriter::Close() {
-  RA_CHECK(open_.size() > 1);  // <svg> is closed by Finish()
+  RA_CHECK_GT(open_.size(), std::size_t{1});  // <svg> is closed by Finish()
   out_ += "</" + open_.back() + ">\n";
   open_.pop_back();
 }

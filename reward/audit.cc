@@ -91,21 +91,20 @@ Result<BranchResult> EvaluateBranch(const CompiledReward& reward, const AuditBox
   LowerOptions opts;
   opts.smooth_eps = reward.SmoothEpsilon();
   opts.fixed[static_cast<std::size_t>(Var::kOffTrack)] = off_track ? 1.0 : 0.0;
-  auto program = Lower(reward.Checked(), opts);
-  if (!program) return std::unexpected(program.error());
+  RA_ASSIGN_OR_RETURN(auto program, Lower(reward.Checked(), opts));
   std::map<std::size_t, std::string> found;
   BranchResult out;
-  out.used = program->used;
+  out.used = program.used;
   bool first = true;
   for (int side : off_track ? std::vector<int>{+1, -1} : std::vector<int>{0}) {
     const auto vars = StateBox(box, side);
     const Interval r =
-        Execute<Interval>(*program, vars.data(), NonFiniteObserver{&*program, &found});
+        Execute<Interval>(program, vars.data(), NonFiniteObserver{&program, &found});
     out.range = first ? r : Hull(out.range, r);
     first = false;
   }
   for (const auto& [pc, msg] : found) {
-    const Span s = program->spans[pc];
+    const Span s = program.spans[pc];
     if (!reported.insert({s.line, s.col}).second) continue;
     warnings.push_back({"non-finite", msg + (off_track ? " (off track)" : " (in lane)"), s});
   }
@@ -241,18 +240,16 @@ std::array<Interval, kNumVars> StateBox(const AuditBox& box, int off_track_side)
 }
 
 Result<AuditReport> Audit(const CompiledReward& reward, const AuditBox& box) {
-  if (Status s = ValidateBox(box); !s) return std::unexpected(s.error());
+  RA_TRY(ValidateBox(box));
   AuditReport report;
   report.depends_on = reward.UsedVariables();
   std::set<std::pair<int, int>> reported;
-  auto in = EvaluateBranch(reward, box, false, report.warnings, reported);
-  if (!in) return std::unexpected(in.error());
-  auto off = EvaluateBranch(reward, box, true, report.warnings, reported);
-  if (!off) return std::unexpected(off.error());
-  report.in_lane = in->range;
-  report.off_track = off->range;
-  report.in_lane_depends_on = in->used;
-  report.range = Hull(in->range, off->range);
+  RA_ASSIGN_OR_RETURN(auto in, EvaluateBranch(reward, box, false, report.warnings, reported));
+  RA_ASSIGN_OR_RETURN(auto off, EvaluateBranch(reward, box, true, report.warnings, reported));
+  report.in_lane = in.range;
+  report.off_track = off.range;
+  report.in_lane_depends_on = in.used;
+  report.range = Hull(in.range, off.range);
   const CheckedSpec& checked = reward.Checked();
   if (!report.range.IsFinite() && report.warnings.empty()) {
     report.warnings.push_back({"non-finite", "the reward can be non-finite over the state box",

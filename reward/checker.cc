@@ -43,16 +43,15 @@ class Checker {
     }
     for (const Statement& st : spec.statements) {
       Status s = st.kind == Statement::Kind::kParam ? CheckParam(st.index) : CheckLet(st.index);
-      if (!s) return std::unexpected(s.error());
+      RA_TRY(s);
     }
-    auto final_type = CheckExpr(spec.final_expr);
-    if (!final_type) return std::unexpected(final_type.error());
-    if (*final_type != Type::kNumber) {
+    RA_ASSIGN_OR_RETURN(auto final_type, CheckExpr(spec.final_expr));
+    if (final_type != Type::kNumber) {
       return SpanError("type_mismatch",
                        "expected the final expression to be a number (the reward), found bool",
                        Node(spec.final_expr).start);
     }
-    if (Status s = ApplyOverrides(overrides); !s) return std::unexpected(s.error());
+    RA_TRY(ApplyOverrides(overrides));
     return std::move(out_);
   }
 
@@ -115,9 +114,8 @@ class Checker {
   Status CheckLet(int index) {
     const LetDecl& l = out_.spec.lets[static_cast<std::size_t>(index)];
     if (Status s = CheckNewName(l.name, l.name_span); !s) return s;
-    auto t = CheckExpr(l.expr);
-    if (!t) return std::unexpected(t.error());
-    out_.let_types[static_cast<std::size_t>(index)] = *t;
+    RA_ASSIGN_OR_RETURN(auto t, CheckExpr(l.expr));
+    out_.let_types[static_cast<std::size_t>(index)] = t;
     symbols_[l.name] = {Binding::Kind::kLet, index, l.name_span};
     return {};
   }
@@ -152,12 +150,11 @@ class Checker {
   }
 
   Status Expect(int node, Type want, const std::string& role) {
-    auto t = CheckExpr(node);
-    if (!t) return std::unexpected(t.error());
-    if (*t != want) {
+    RA_ASSIGN_OR_RETURN(auto t, CheckExpr(node));
+    if (t != want) {
       return SpanError("type_mismatch",
                        "expected a " + std::string(TypeName(want)) + " " + role + ", found " +
-                           std::string(TypeName(*t)),
+                           std::string(TypeName(t)),
                        Node(node).start);
     }
     return {};

@@ -51,11 +51,10 @@ class Lexer {
   Result<std::vector<Token>> Run() {
     std::vector<Token> out;
     for (;;) {
-      if (auto skipped = SkipSpaceAndComments(); !skipped) return std::unexpected(skipped.error());
+      RA_TRY(SkipSpaceAndComments());
       if (pos_ >= src_.size()) break;
-      auto token = Next();
-      if (!token) return std::unexpected(token.error());
-      out.push_back(*token);
+      RA_ASSIGN_OR_RETURN(auto token, Next());
+      out.push_back(token);
     }
     out.push_back(Token{Tok::kEnd, src_.substr(src_.size()), Here(), 0});
     return out;

@@ -22,7 +22,7 @@ class Parser {
     }
     while (Peek().kind == Tok::kParam || Peek().kind == Tok::kLet) {
       Status st = Peek().kind == Tok::kParam ? ParseParam() : ParseLet();
-      if (!st) return std::unexpected(st.error());
+      RA_TRY(st);
     }
     if (Peek().kind == Tok::kEnd) {
       return SpanError("missing_expression",
@@ -30,9 +30,8 @@ class Parser {
                        "found end of input",
                        Peek().span);
     }
-    auto root = ParseRootExpr();
-    if (!root) return std::unexpected(root.error());
-    spec_.final_expr = *root;
+    RA_ASSIGN_OR_RETURN(auto root, ParseRootExpr());
+    spec_.final_expr = root;
     if (Peek().kind == Tok::kSemicolon) Take();  // a trailing ';' is tolerated
     if (Peek().kind != Tok::kEnd) {
       std::string hint;
@@ -69,36 +68,32 @@ class Parser {
   Status ParseParam() {
     Take();  // 'param'
     ParamDecl p;
-    auto name = Expect(Tok::kIdent, "after 'param'");
-    if (!name) return std::unexpected(name.error());
-    p.name = std::string(name->text);
-    p.name_span = name->span;
+    RA_ASSIGN_OR_RETURN(auto name, Expect(Tok::kIdent, "after 'param'"));
+    p.name = std::string(name.text);
+    p.name_span = name.span;
     if (auto eq = Expect(Tok::kAssign, "after the parameter name"); !eq) {
       return std::unexpected(eq.error());
     }
     p.value_span = Peek().span;
-    auto value = ParseSignedNumber("as the value of parameter '" + p.name + "'");
-    if (!value) return std::unexpected(value.error());
-    p.value = *value;
+    RA_ASSIGN_OR_RETURN(auto value, ParseSignedNumber("as the value of parameter '" + p.name + "'"));
+    p.value = value;
     if (Peek().kind == Tok::kIn) {
       Take();
       p.range_span = Peek().span;
       if (auto lb = Expect(Tok::kLBracket, "to open the range after 'in'"); !lb) {
         return std::unexpected(lb.error());
       }
-      auto lo = ParseSignedNumber("as the lower bound of the range");
-      if (!lo) return std::unexpected(lo.error());
+      RA_ASSIGN_OR_RETURN(auto lo, ParseSignedNumber("as the lower bound of the range"));
       if (auto c = Expect(Tok::kComma, "between the range bounds"); !c) {
         return std::unexpected(c.error());
       }
-      auto hi = ParseSignedNumber("as the upper bound of the range");
-      if (!hi) return std::unexpected(hi.error());
+      RA_ASSIGN_OR_RETURN(auto hi, ParseSignedNumber("as the upper bound of the range"));
       if (auto rb = Expect(Tok::kRBracket, "to close the range"); !rb) {
         return std::unexpected(rb.error());
       }
       p.has_range = true;
-      p.lo = *lo;
-      p.hi = *hi;
+      p.lo = lo;
+      p.hi = hi;
     }
     if (auto semi = Expect(Tok::kSemicolon, "after the parameter declaration"); !semi) {
       return std::unexpected(semi.error());
@@ -125,16 +120,14 @@ class Parser {
   Status ParseLet() {
     Take();  // 'let'
     LetDecl l;
-    auto name = Expect(Tok::kIdent, "after 'let'");
-    if (!name) return std::unexpected(name.error());
-    l.name = std::string(name->text);
-    l.name_span = name->span;
+    RA_ASSIGN_OR_RETURN(auto name, Expect(Tok::kIdent, "after 'let'"));
+    l.name = std::string(name.text);
+    l.name_span = name.span;
     if (auto eq = Expect(Tok::kAssign, "after the name of let '" + l.name + "'"); !eq) {
       return std::unexpected(eq.error());
     }
-    auto root = ParseRootExpr();
-    if (!root) return std::unexpected(root.error());
-    l.expr = *root;
+    RA_ASSIGN_OR_RETURN(auto root, ParseRootExpr());
+    l.expr = root;
     if (auto semi = Expect(Tok::kSemicolon, "after the definition of '" + l.name + "'"); !semi) {
       return std::unexpected(semi.error());
     }
@@ -187,7 +180,7 @@ class Parser {
 
   // expr := ternary
   Result<int> ParseExpr() {
-    if (auto st = Enter(Peek()); !st) return std::unexpected(st.error());
+    RA_TRY(Enter(Peek()));
     auto r = ParseTernary();
     --depth_;
     return r;
@@ -256,7 +249,7 @@ class Parser {
   Result<int> ParseUnary() {
     if (Peek().kind != Tok::kMinus && Peek().kind != Tok::kBang) return ParsePower();
     const Token& op = Take();
-    if (auto st = Enter(op); !st) return std::unexpected(st.error());
+    RA_TRY(Enter(op));
     auto operand = ParseUnary();
     --depth_;
     if (!operand) return operand;
@@ -274,7 +267,7 @@ class Parser {
     auto base = ParsePrimary();
     if (!base || Peek().kind != Tok::kCaret) return base;
     const Token& op = Take();
-    if (auto st = Enter(op); !st) return std::unexpected(st.error());
+    RA_TRY(Enter(op));
     auto exponent = ParseUnary();
     --depth_;
     if (!exponent) return exponent;
@@ -297,7 +290,7 @@ class Parser {
       Take();
       auto inner = ParseExpr();
       if (!inner) return inner;
-      if (auto r = Expect(Tok::kRParen, "to close '('"); !r) return std::unexpected(r.error());
+      RA_TRY(Expect(Tok::kRParen, "to close '('"));
       spec_.nodes[static_cast<std::size_t>(*inner)].start = t.span;
       return inner;
     }

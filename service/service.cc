@@ -17,16 +17,13 @@ Result<std::unique_ptr<Service>> Service::Create(ServiceConfig config) {
                          "pass --token (or env RA_TOKEN), or bind 127.0.0.1");
   }
   std::unique_ptr<Service> s(new Service(std::move(config)));
-  auto lock = ServerLock::Acquire(s->config_.db_path);
-  if (!lock) return std::unexpected(lock.error());
-  s->lock_ = std::move(*lock);
-  auto store = OpenSqliteStore(s->config_.db_path, {.read_connections = 4});
-  if (!store) return std::unexpected(store.error());
-  s->store_ = std::move(*store);
+  RA_ASSIGN_OR_RETURN(auto lock, ServerLock::Acquire(s->config_.db_path));
+  s->lock_ = std::move(lock);
+  RA_ASSIGN_OR_RETURN(auto store, OpenSqliteStore(s->config_.db_path, {.read_connections = 4}));
+  s->store_ = std::move(store);
   // Jobs left running by a crash: run them again (results are deterministic).
-  auto recovered = s->store_->RecoverAbandoned(s->config_.process.max_attempts);
-  if (!recovered) return std::unexpected(recovered.error());
-  if (*recovered > 0) spdlog::warn("event=recovered requeued={} reason=\"left running by a previous process\"", *recovered);
+  RA_ASSIGN_OR_RETURN(auto recovered, s->store_->RecoverAbandoned(s->config_.process.max_attempts));
+  if (recovered > 0) spdlog::warn("event=recovered requeued={} reason=\"left running by a previous process\"", recovered);
 
   RegisterBuiltinKinds(s->kinds_);
   for (const auto& k : s->config_.extra_kinds) s->kinds_.Add(k);

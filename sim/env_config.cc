@@ -108,9 +108,9 @@ Result<EnvConfig> EnvConfigFromJson(const nlohmann::json& j, const EnvConfig& ba
   read("sample_spacing", c.sample_spacing);
   read("start_offset_max", c.start_offset_max);
   read("start_heading_max", c.start_heading_max);
-  if (!s) return std::unexpected(s.error());
-  if (auto u = r.RejectUnknown(); !u) return std::unexpected(u.error());
-  if (auto v = c.Validate(); !v) return std::unexpected(v.error());
+  RA_TRY(s);
+  RA_TRY(r.RejectUnknown());
+  RA_TRY(c.Validate());
   return c;
 }
 

@@ -85,8 +85,8 @@ Track Track::Generate(std::uint64_t seed, const EnvConfig& c) {
 }
 
 Track Track::FromPoints(std::vector<TrackPoint> points, double spacing, StartState start) {
-  RA_CHECK(points.size() >= 2);
-  RA_CHECK(spacing > 0);
+  RA_CHECK_GE(points.size(), std::size_t{2});
+  RA_CHECK_GT(spacing, 0);
   Track t;
   t.spacing_ = spacing;
   t.points_ = std::move(points);

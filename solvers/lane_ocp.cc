@@ -57,7 +57,7 @@ sim::BicycleState<S> Propagate(const S& x, const S& y, const S& theta, const S& 
 
 LaneOcp::LaneOcp(LaneOcpSetup setup) : setup_(std::move(setup)) {
   RA_CHECK(setup_.track != nullptr);
-  RA_CHECK(setup_.steps >= 1);
+  RA_CHECK_GE(setup_.steps, 1);
   RA_CHECK(setup_.objective != OcpObjective::kReward || setup_.reward != nullptr);
   const sim::EnvConfig& e = setup_.env;
   bike_ = {e.speed, e.lf, e.lr, e.dt};
@@ -133,7 +133,7 @@ void LaneOcp::SetAnchor(int k, double s) {
 }
 
 void LaneOcp::AnchorTo(const std::vector<double>& w) {
-  RA_CHECK(static_cast<int>(w.size()) == NumVariables());
+  RA_CHECK_EQ(static_cast<int>(w.size()), NumVariables());
   const sim::Track& track = *setup_.track;
   int hint = setup_.start_hint;
   for (int k = 0; k <= setup_.steps; ++k) {
@@ -145,7 +145,7 @@ void LaneOcp::AnchorTo(const std::vector<double>& w) {
 }
 
 double LaneOcp::AnchorDistance(const std::vector<double>& w) const {
-  RA_CHECK(static_cast<int>(w.size()) == NumVariables());
+  RA_CHECK_EQ(static_cast<int>(w.size()), NumVariables());
   const sim::Track& track = *setup_.track;
   double moved = 0;
   int hint = setup_.start_hint;
@@ -159,7 +159,7 @@ double LaneOcp::AnchorDistance(const std::vector<double>& w) const {
 }
 
 void LaneOcp::SetGuess(std::vector<double> w) {
-  RA_CHECK(static_cast<int>(w.size()) == NumVariables());
+  RA_CHECK_EQ(static_cast<int>(w.size()), NumVariables());
   guess_ = std::move(w);
   guess_[Var(0, kX)] = setup_.start.x;
   guess_[Var(0, kY)] = setup_.start.y;

@@ -37,9 +37,8 @@ Result<CheckedReward> CheckBody(const nlohmann::json& body) {
   }
   sim::EnvConfig env;
   if (body.contains("env")) {
-    auto e = sim::EnvConfigFromJson(body["env"]);
-    if (!e) return std::unexpected(e.error());
-    env = *e;
+    RA_ASSIGN_OR_RETURN(auto e, sim::EnvConfigFromJson(body["env"]));
+    env = e;
   }
   const nlohmann::json* params = body.contains("params") ? &body["params"] : nullptr;
   return CheckReward(body["source"].get<std::string>(), params, env);

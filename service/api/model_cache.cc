@@ -32,24 +32,21 @@ Result<std::shared_ptr<const ModelCache::Entry>> ModelCache::Load(std::string_vi
   }
   std::string artifact_id(id);
   if (id.starts_with("job_")) {
-    auto list = store_.ListArtifacts(id);
-    if (!list) return std::unexpected(list.error());
+    RA_ASSIGN_OR_RETURN(auto list, store_.ListArtifacts(id));
     artifact_id.clear();
-    for (const auto& a : *list) {
+    for (const auto& a : list) {
       if (a.kind == "model") artifact_id = a.id;
     }
     if (artifact_id.empty()) {
       return MakeError(ErrorKind::kNotFound, "not_found", "job '" + std::string(id) + "' has no trained model");
     }
   }
-  auto art = store_.GetArtifact(artifact_id);
-  if (!art) return std::unexpected(art.error());
-  if (art->kind != "model") {
+  RA_ASSIGN_OR_RETURN(auto art, store_.GetArtifact(artifact_id));
+  if (art.kind != "model") {
     return MakeError(ErrorKind::kNotFound, "not_found", "artifact '" + artifact_id + "' is not a model");
   }
-  auto checkpoint = dqn::ParseCheckpoint(art->data);
-  if (!checkpoint) return std::unexpected(checkpoint.error());
-  auto entry = std::make_shared<Entry>(Entry{art->id, art->job_id, std::move(*checkpoint)});
+  RA_ASSIGN_OR_RETURN(auto checkpoint, dqn::ParseCheckpoint(art.data));
+  auto entry = std::make_shared<Entry>(Entry{art.id, art.job_id, std::move(checkpoint)});
   std::lock_guard lock(mu_);
   entries_.push_front(entry);
   if (entries_.size() > kCapacity) entries_.pop_back();
@@ -74,9 +71,8 @@ Result<nlohmann::json> ModelCache::Act(std::string_view id, const nlohmann::json
     if (!(std::abs(x) <= kMaxInput)) return FieldError(field, "must be a finite number with |x| <= 1e6");
     obs.push_back(x);
   }
-  auto entry = Load(id);
-  if (!entry) return std::unexpected(entry.error());
-  auto act = dqn::Act((*entry)->checkpoint.network, obs);
+  RA_ASSIGN_OR_RETURN(auto entry, Load(id));
+  auto act = dqn::Act(entry->checkpoint.network, obs);
   if (!act) {
     Error e = act.error();
     e.field = "obs";
@@ -86,7 +82,7 @@ Result<nlohmann::json> ModelCache::Act(std::string_view id, const nlohmann::json
     if (!std::isfinite(q)) return FieldError("obs", "the network's Q-values are not finite for this input");
   }
   nlohmann::json out = dqn::ToJson(*act);
-  out["model_id"] = (*entry)->artifact_id;
+  out["model_id"] = entry->artifact_id;
   return out;
 }
 

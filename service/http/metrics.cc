@@ -96,6 +96,9 @@ std::string Metrics::Render(const std::vector<JobCount>& counts, std::int64_t qu
   line(fmt::format("ra_workers{{state=\"running\"}} {}", workers_running_.load()));
   line(fmt::format("ra_workers{{state=\"idle\"}} {}", workers_idle_.load()));
   line(fmt::format("ra_workers{{state=\"down\"}} {}", workers_down_.load()));
+  line("# HELP ra_http_handler_exceptions_total Requests whose handler threw (answered 500; the log has the text).");
+  line("# TYPE ra_http_handler_exceptions_total counter");
+  line(fmt::format("ra_http_handler_exceptions_total {}", handler_exceptions_.load()));
   line("# HELP ra_worker_crashes_total Worker processes that died abnormally (signal or non-zero exit).");
   line("# TYPE ra_worker_crashes_total counter");
   line(fmt::format("ra_worker_crashes_total {}", worker_crashes_.load()));

@@ -11,6 +11,7 @@
 //   ra_job_duration_seconds_sum/_count{kind}              summary-like counters
 //   ra_sim_steps_total                                    counter (simulator steps run by jobs)
 //   ra_workers{state}                                     gauge (worker processes: running, idle, down)
+//   ra_http_handler_exceptions_total                      counter (handlers that threw: a bug, answered 500)
 //   ra_worker_crashes_total                               counter (worker processes that died abnormally)
 //   ra_worker_kills_total{reason}                         counter (cancel, deadline, lease, shutdown)
 //   ra_up, ra_build_info{version}
@@ -47,6 +48,7 @@ class Metrics {
     workers_down_.store(down);
   }
   void WorkerCrashed() { worker_crashes_.fetch_add(1); }
+  void HandlerThrew() { handler_exceptions_.fetch_add(1, std::memory_order_relaxed); }
   void WorkerKilled(const std::string& reason) {
     std::lock_guard lock(jobs_mu_);
     ++kills_[reason];
@@ -71,6 +73,7 @@ class Metrics {
   std::atomic<int> running_local_{0};
   std::atomic<int> workers_running_{0}, workers_idle_{0}, workers_down_{0};
   std::atomic<std::uint64_t> worker_crashes_{0};
+  std::atomic<std::uint64_t> handler_exceptions_{0};
   std::map<std::string, std::uint64_t> kills_;  // reason → count (under jobs_mu_)
   mutable std::mutex jobs_mu_;
   std::map<std::pair<std::string, std::string>, std::uint64_t> finished_;  // (kind, state)

@@ -11,7 +11,7 @@ Result<nlohmann::json> ParseJsonBody(const HttpRequest& request) {
   if (request.body.empty()) {
     return MakeError(ErrorKind::kParse, "invalid_json", "the request body is empty; expected a JSON object");
   }
-  if (auto guard = GuardJson(request.body); !guard) return std::unexpected(guard.error());
+  RA_TRY(GuardJson(request.body));
   auto value = nlohmann::json::parse(request.body, nullptr, false);
   if (value.is_discarded()) {
     return MakeError(ErrorKind::kParse, "invalid_json", "the body is not valid JSON");

@@ -1,6 +1,7 @@
 #include "service/http/request_pipeline.h"
 
 #include <chrono>
+#include <exception>
 #include <random>
 
 #include <fmt/format.h>
@@ -97,7 +98,25 @@ HttpResponse RequestPipeline::Dispatch(HttpRequest& req, const Route*& route) {
       return r;
     }
   }
-  return m.route->handler(req);
+  return CallHandler(*m.route, req);
+}
+
+// No exception crosses the HTTP boundary: one that escapes a handler is a bug, answered
+// 500 and logged with what it said and the request id (the client gets the id too), and
+// counted in /metrics.
+HttpResponse RequestPipeline::CallHandler(const Route& route, HttpRequest& req) {
+  std::string what;
+  try {
+    return route.handler(req);
+  } catch (const std::exception& e) {
+    what = e.what();
+  } catch (...) {
+    what = "an exception not derived from std::exception";
+  }
+  metrics_.HandlerThrew();
+  spdlog::error("event=handler_exception request_id={} method={} route=\"{}\" what=\"{}\"", req.request_id,
+                LogEscape(req.method), route.pattern, LogEscape(what));
+  return ErrorResponse(500, "internal", "internal error: unexpected exception");
 }
 
 HttpResponse RequestPipeline::Handle(HttpRequest& req) {

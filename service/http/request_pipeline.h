@@ -2,7 +2,8 @@
 // refusals from the HTTP layer (413, 400, 431 …) as JSON errors, routing (404 / 405 with
 // Allow), form-encoded bodies (read as JSON when they are JSON, else 415), on mutating
 // routes the bearer token (401) or, without a token, the Origin/Host check (403), the
-// handler, then one structured log line (values escaped) and the metrics.
+// handler (an exception it throws becomes a 500, logged with the request id and counted),
+// then one structured log line (values escaped) and the metrics.
 #pragma once
 
 #include <atomic>
@@ -25,6 +26,7 @@ class RequestPipeline {
 
  private:
   HttpResponse Dispatch(HttpRequest& request, const Route*& route);
+  HttpResponse CallHandler(const Route& route, HttpRequest& request);
   std::string NextRequestId();
 
   const Router& router_;

@@ -17,7 +17,7 @@ std::vector<Router::Segment> Router::Compile(std::string_view pattern) {
       s.literal = std::string(seg);
     } else {
       const auto close = seg.find('}', open);
-      RA_CHECK(close != std::string_view::npos);
+      RA_CHECK_NE(close, std::string_view::npos);
       s.param = true;
       s.literal = std::string(seg.substr(0, open));
       s.name = std::string(seg.substr(open + 1, close - open - 1));

@@ -21,42 +21,38 @@ class GateKind final : public JobKind {
   std::vector<std::string> RewardRoles() const override { return {"candidate", "baseline"}; }
 
   Result<nlohmann::json> Normalize(const nlohmann::json& request, const JobLimits& limits) const override {
-    auto config = gate::GateConfigFromJson(WithoutGenericKeys(request));
-    if (!config) return std::unexpected(config.error());
-    const mcts::RankConfig& rc = config->rank;
-    if (auto s = CapAt(rc.tracks, limits.max_tracks, "tracks.count"); !s) return std::unexpected(s.error());
+    RA_ASSIGN_OR_RETURN(auto config, gate::GateConfigFromJson(WithoutGenericKeys(request)));
+    const mcts::RankConfig& rc = config.rank;
+    RA_TRY(CapAt(rc.tracks, limits.max_tracks, "tracks.count"));
     if (auto s = CapAt(rc.mcts.iterations, limits.max_iterations, "mcts.iterations"); !s) {
       return std::unexpected(s.error());
     }
-    if (auto s = CapAt(rc.mcts.depth, limits.max_rollout_depth, "mcts.depth"); !s) return std::unexpected(s.error());
+    RA_TRY(CapAt(rc.mcts.depth, limits.max_rollout_depth, "mcts.depth"));
     if (auto s = CapAt(rc.env.max_steps, limits.max_episode_steps, "env.max_steps"); !s) {
       return std::unexpected(s.error());
     }
     // The MPC bound solves one NLP per track: the mpc kind's cap applies.
-    if (config->rules.min_mpc_fraction) {
-      if (auto s = CapAt(rc.tracks, kMaxMpcGateTracks, "tracks.count"); !s) return std::unexpected(s.error());
+    if (config.rules.min_mpc_fraction) {
+      RA_TRY(CapAt(rc.tracks, kMaxMpcGateTracks, "tracks.count"));
     }
-    return gate::ToJson(*config);
+    return gate::ToJson(config);
   }
 
   Result<JobOutput> Run(const JobContext& ctx) const override {
-    auto config = gate::GateConfigFromJson(WithoutGenericKeys(ctx.config));
-    if (!config) return std::unexpected(config.error());
-    config->rank.threads = ctx.threads;
+    RA_ASSIGN_OR_RETURN(auto config, gate::GateConfigFromJson(WithoutGenericKeys(ctx.config)));
+    config.rank.threads = ctx.threads;
     const auto& rewards = ctx.config.at("rewards");
     gate::GateSide sides[2];
     for (std::size_t i = 0; i < 2; ++i) {
-      auto compiled = CompileEntry(rewards.at(i));
-      if (!compiled) return std::unexpected(compiled.error());
-      sides[i] = {rewards.at(i).at("name").get<std::string>(), *compiled};
+      RA_ASSIGN_OR_RETURN(auto compiled, CompileEntry(rewards.at(i)));
+      sides[i] = {rewards.at(i).at("name").get<std::string>(), compiled};
     }
-    auto report = gate::RunGate(sides[0], sides[1], *config, ctx.control);
-    if (!report) return std::unexpected(report.error());
+    RA_ASSIGN_OR_RETURN(auto report, gate::RunGate(sides[0], sides[1], config, ctx.control));
     JobOutput out;
-    out.result = gate::ToJson(*report);
-    out.sim_steps = report->sim_steps;
+    out.result = gate::ToJson(report);
+    out.sim_steps = report.sim_steps;
     out.artifacts.push_back({"junit.xml", "report", "application/xml",
-                             gate::JUnitXml(report->verdict, {report->candidate, report->baseline, report->wall_s}),
+                             gate::JUnitXml(report.verdict, {report.candidate, report.baseline, report.wall_s}),
                              ""});
     return out;
   }

@@ -31,9 +31,8 @@ Result<nlohmann::json> InlineReward(const nlohmann::json& item, const std::strin
     return FieldError(field + ".source", "must be a string with the reward spec");
   }
   const nlohmann::json* params = item.contains("params") ? &item["params"] : nullptr;
-  auto checked = CheckReward(item["source"].get<std::string>(), params, {}, field);
-  if (!checked) return std::unexpected(checked.error());
-  return nlohmann::json{{"name", item["name"]}, {"source", item["source"]}, {"params", checked->params}};
+  RA_ASSIGN_OR_RETURN(auto checked, CheckReward(item["source"].get<std::string>(), params, {}, field));
+  return nlohmann::json{{"name", item["name"]}, {"source", item["source"]}, {"params", checked.params}};
 }
 
 struct Resolved {
@@ -69,12 +68,11 @@ Result<Resolved> ResolveRewards(const nlohmann::json& list, Store& store) {
   std::set<std::string> names;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string field = Index("rewards", i);
-    auto entry = ResolveOne(list[i], field, store, out.ids);
-    if (!entry) return std::unexpected(entry.error());
-    if (!names.insert((*entry)["name"].get<std::string>()).second) {
-      return FieldError(field + ".name", "duplicate reward name '" + (*entry)["name"].get<std::string>() + "' in this job");
+    RA_ASSIGN_OR_RETURN(auto entry, ResolveOne(list[i], field, store, out.ids));
+    if (!names.insert(entry["name"].get<std::string>()).second) {
+      return FieldError(field + ".name", "duplicate reward name '" + entry["name"].get<std::string>() + "' in this job");
     }
-    out.rewards.push_back(std::move(*entry));
+    out.rewards.push_back(std::move(entry));
   }
   return out;
 }
@@ -90,9 +88,8 @@ Result<Resolved> ResolveRoles(const nlohmann::json& body, const std::vector<std:
   Resolved out;
   for (const std::string& role : roles) {
     if (!body.contains(role)) return FieldError(role, "is required: a stored reward id or {name, source, params?}");
-    auto entry = ResolveOne(body[role], role, store, out.ids);
-    if (!entry) return std::unexpected(entry.error());
-    out.rewards.push_back(std::move(*entry));
+    RA_ASSIGN_OR_RETURN(auto entry, ResolveOne(body[role], role, store, out.ids));
+    out.rewards.push_back(std::move(entry));
   }
   // The same stored reward in both roles blocks its deletion once.
   std::sort(out.ids.begin(), out.ids.end());
@@ -174,18 +171,15 @@ Result<PreparedJob> PrepareJob(const nlohmann::json& body, Store& store, const J
   if (body.contains("from_job")) {
     if (kind != "train") return FieldError("from_job", "is only accepted by train jobs");
     if (body.contains("rewards")) return FieldError("rewards", "give either rewards or from_job, not both");
-    auto winner = WinnerOf(body["from_job"], store);
-    if (!winner) return std::unexpected(winner.error());
-    resolved.rewards.push_back(std::move(*winner));
+    RA_ASSIGN_OR_RETURN(auto winner, WinnerOf(body["from_job"], store));
+    resolved.rewards.push_back(std::move(winner));
   } else if (const auto roles = out.kind->RewardRoles(); !roles.empty()) {
-    auto r = ResolveRoles(body, roles, store);
-    if (!r) return std::unexpected(r.error());
-    resolved = std::move(*r);
+    RA_ASSIGN_OR_RETURN(auto r, ResolveRoles(body, roles, store));
+    resolved = std::move(r);
     for (const auto& role : roles) request.erase(role);
   } else if (body.contains("rewards")) {
-    auto r = ResolveRewards(body["rewards"], store);
-    if (!r) return std::unexpected(r.error());
-    resolved = std::move(*r);
+    RA_ASSIGN_OR_RETURN(auto r, ResolveRewards(body["rewards"], store));
+    resolved = std::move(r);
   }
   const int n = static_cast<int>(resolved.rewards.size());
   const int max = std::min(out.kind->MaxRewards(), limits.max_rewards);
@@ -199,9 +193,8 @@ Result<PreparedJob> PrepareJob(const nlohmann::json& body, Store& store, const J
   request.erase("rewards");
   request.erase("from_job");
   request["rewards"] = resolved.rewards;
-  auto config = out.kind->Normalize(request, limits);
-  if (!config) return std::unexpected(config.error());
-  out.config = std::move(*config);
+  RA_ASSIGN_OR_RETURN(auto config, out.kind->Normalize(request, limits));
+  out.config = std::move(config);
   out.config["kind"] = kind;
   out.config["rewards"] = resolved.rewards;
   if (body.contains("from_job")) out.config["from_job"] = body["from_job"];

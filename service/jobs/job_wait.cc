@@ -33,20 +33,18 @@ class LongPollSlot {
 Result<WaitedJob> WaitForJob(ServiceContext& ctx, const HttpRequest& req, const std::string& id) {
   double wait_s = 0;
   if (auto w = req.Query("wait"); w && !w->empty()) {
-    auto n = QueryInt(req, "wait", 0, 0, ctx.config.max_wait_s);
-    if (!n) return std::unexpected(n.error());
-    wait_s = *n;
+    RA_ASSIGN_OR_RETURN(auto n, QueryInt(req, "wait", 0, 0, ctx.config.max_wait_s));
+    wait_s = n;
   }
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait_s));
   std::optional<LongPollSlot> slot;
   if (wait_s > 0) slot.emplace(ctx);
   for (;;) {
     const auto seen = ctx.events.Version();  // read before the job: no lost wake-up
-    auto job = ctx.store.GetJob(id);
-    if (!job) return std::unexpected(job.error());
-    if (IsFinal(job->state) || wait_s <= 0 || !slot->granted() || Clock::now() >= deadline ||
+    RA_ASSIGN_OR_RETURN(auto job, ctx.store.GetJob(id));
+    if (IsFinal(job.state) || wait_s <= 0 || !slot->granted() || Clock::now() >= deadline ||
         ctx.events.ShuttingDown()) {
-      return WaitedJob{std::move(*job), slot.has_value() && !slot->granted()};
+      return WaitedJob{std::move(job), slot.has_value() && !slot->granted()};
     }
     ctx.events.WaitChange(seen, deadline);
   }

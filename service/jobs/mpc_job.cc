@@ -33,21 +33,19 @@ Result<MpcJobConfig> ReadConfig(const nlohmann::json& j) {
     }
   }
   if (j.contains("env")) {
-    auto env = sim::EnvConfigFromJson(j["env"]);
-    if (!env) return std::unexpected(env.error());
-    c.env = *env;
+    RA_ASSIGN_OR_RETURN(auto env, sim::EnvConfigFromJson(j["env"]));
+    c.env = env;
   }
   if (j.contains("mpc")) {
-    auto m = baselines::MpcConfigFromJson(j["mpc"]);
-    if (!m) return std::unexpected(m.error());
-    c.mpc = *m;
+    RA_ASSIGN_OR_RETURN(auto m, baselines::MpcConfigFromJson(j["mpc"]));
+    c.mpc = m;
   }
   if (j.contains("tracks")) {
     JsonReader t(j["tracks"], "tracks");
     Status s = t.Unsigned("seed", c.seed0);
     if (s) s = t.Integer("count", c.tracks);
     if (s) s = t.RejectUnknown();
-    if (!s) return std::unexpected(s.error());
+    RA_TRY(s);
   }
   if (c.tracks < 1 || c.tracks > kMaxMpcTracks) {
     return FieldError("tracks.count", "must be in [1, " + std::to_string(kMaxMpcTracks) + "] for an mpc job");
@@ -62,60 +60,55 @@ class MpcKind final : public JobKind {
   int MaxRewards() const override { return 16; }
 
   Result<nlohmann::json> Normalize(const nlohmann::json& request, const JobLimits& limits) const override {
-    auto c = ReadConfig(request);
-    if (!c) return std::unexpected(c.error());
-    if (c->mpc.objective == baselines::MpcObjective::kReward && request.at("rewards").empty()) {
+    RA_ASSIGN_OR_RETURN(auto c, ReadConfig(request));
+    if (c.mpc.objective == baselines::MpcObjective::kReward && request.at("rewards").empty()) {
       return FieldError("rewards", "mpc.objective \"reward\" needs a reward to maximise (the first of rewards)");
     }
-    if (auto s = CapAt(c->env.max_steps, limits.max_episode_steps, "env.max_steps"); !s) return std::unexpected(s.error());
-    if (auto s = CheckEnvSense(c->env, "env", limits); !s) return std::unexpected(s.error());
-    return nlohmann::json{{"env", sim::ToJson(c->env)},
-                          {"mpc", baselines::ToJson(c->mpc)},
-                          {"tracks", {{"seed", c->seed0}, {"count", c->tracks}}}};
+    RA_TRY(CapAt(c.env.max_steps, limits.max_episode_steps, "env.max_steps"));
+    RA_TRY(CheckEnvSense(c.env, "env", limits));
+    return nlohmann::json{{"env", sim::ToJson(c.env)},
+                          {"mpc", baselines::ToJson(c.mpc)},
+                          {"tracks", {{"seed", c.seed0}, {"count", c.tracks}}}};
   }
 
   Result<JobOutput> Run(const JobContext& ctx) const override {
-    auto c = ReadConfig(ctx.config);
-    if (!c) return std::unexpected(c.error());
+    RA_ASSIGN_OR_RETURN(auto c, ReadConfig(ctx.config));
     std::vector<baselines::ScoredReward> candidates;
     std::shared_ptr<const reward::CompiledReward> objective;
     for (const auto& entry : ctx.config.at("rewards")) {
-      auto compiled = CompileEntry(entry);
-      if (!compiled) return std::unexpected(compiled.error());
-      candidates.push_back({entry.at("name").get<std::string>(), *compiled});
+      RA_ASSIGN_OR_RETURN(auto compiled, CompileEntry(entry));
+      candidates.push_back({entry.at("name").get<std::string>(), compiled});
     }
-    if (c->mpc.objective == baselines::MpcObjective::kReward) {
+    if (c.mpc.objective == baselines::MpcObjective::kReward) {
       const auto& first = ctx.config.at("rewards").at(0);
       reward::ParamOverrides overrides;
       const nlohmann::json params = first.value("params", nlohmann::json::object());
       for (const auto& [k, v] : params.items()) overrides[k] = v.get<double>();
-      auto smooth = reward::Compile(first.at("source").get<std::string>(), overrides,
-                                    reward::CompileOptions{c->mpc.smooth_epsilon});
-      if (!smooth) return std::unexpected(smooth.error());
-      objective = std::make_shared<const reward::CompiledReward>(std::move(*smooth));
+      RA_ASSIGN_OR_RETURN(auto smooth, reward::Compile(first.at("source").get<std::string>(), overrides,
+                                    reward::CompileOptions{c.mpc.smooth_epsilon}));
+      objective = std::make_shared<const reward::CompiledReward>(std::move(smooth));
     }
     JobOutput out;
     nlohmann::json rows = nlohmann::json::array();
     nlohmann::json detail = nlohmann::json::array();
-    for (int i = 0; i < c->tracks; ++i) {
+    for (int i = 0; i < c.tracks; ++i) {
       if (ctx.control.Cancelled()) return MakeError(ErrorKind::kCancelled, "cancelled", "mpc cancelled");
-      const std::uint64_t seed = c->seed0 + static_cast<std::uint64_t>(i);
-      baselines::MpcProblem problem{std::make_shared<const sim::Track>(sim::Track::Generate(seed, c->env)), c->env,
+      const std::uint64_t seed = c.seed0 + static_cast<std::uint64_t>(i);
+      baselines::MpcProblem problem{std::make_shared<const sim::Track>(sim::Track::Generate(seed, c.env)), c.env,
                                     objective, candidates};
-      RunControl track_ctl{[&ctx, i, n = c->tracks](double f) { ctx.control.Progress((i + f) / n); },
+      RunControl track_ctl{[&ctx, i, n = c.tracks](double f) { ctx.control.Progress((i + f) / n); },
                            ctx.control.cancel};
-      auto r = baselines::SolveMpc(problem, c->mpc, track_ctl);
-      if (!r) return std::unexpected(r.error());
-      nlohmann::json row = baselines::ToJson(*r, false);
+      RA_ASSIGN_OR_RETURN(auto r, baselines::SolveMpc(problem, c.mpc, track_ctl));
+      nlohmann::json row = baselines::ToJson(r, false);
       row["seed"] = seed;
       rows.push_back(row);
-      nlohmann::json full = baselines::ToJson(*r, true);
+      nlohmann::json full = baselines::ToJson(r, true);
       full["seed"] = seed;
       detail.push_back(std::move(full));
-      out.sim_steps += r->steps;
+      out.sim_steps += r.steps;
       out.artifacts.push_back({"trajectory_" + std::to_string(seed) + ".csv", "trajectory", "text/csv",
-                               baselines::MpcTrajectoryToCsv(r->trajectory), ""});
-      ctx.control.Progress(static_cast<double>(i + 1) / c->tracks);
+                               baselines::MpcTrajectoryToCsv(r.trajectory), ""});
+      ctx.control.Progress(static_cast<double>(i + 1) / c.tracks);
     }
     out.result = {{"tracks", rows}};
     out.artifacts.push_back({"mpc.json", "trajectory", "application/json", DumpJson({{"tracks", detail}}), ""});

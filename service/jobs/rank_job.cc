@@ -40,46 +40,42 @@ class RankKind final : public JobKind {
   int MaxRewards() const override { return mcts::kMaxCandidates; }
 
   Result<nlohmann::json> Normalize(const nlohmann::json& request, const JobLimits& limits) const override {
-    auto config = mcts::RankConfigFromJson(WithoutGenericKeys(request));
-    if (!config) return std::unexpected(config.error());
-    if (auto s = CapAt(config->tracks, limits.max_tracks, "tracks.count"); !s) return std::unexpected(s.error());
-    if (auto s = CapAt(config->mcts.iterations, limits.max_iterations, "mcts.iterations"); !s) {
+    RA_ASSIGN_OR_RETURN(auto config, mcts::RankConfigFromJson(WithoutGenericKeys(request)));
+    RA_TRY(CapAt(config.tracks, limits.max_tracks, "tracks.count"));
+    if (auto s = CapAt(config.mcts.iterations, limits.max_iterations, "mcts.iterations"); !s) {
       return std::unexpected(s.error());
     }
-    if (auto s = CapAt(config->mcts.depth, limits.max_rollout_depth, "mcts.depth"); !s) return std::unexpected(s.error());
-    if (config->ladder && config->ladder->axis == mcts::LadderAxis::kIterations) {
-      for (double level : config->ladder->levels) {
+    RA_TRY(CapAt(config.mcts.depth, limits.max_rollout_depth, "mcts.depth"));
+    if (config.ladder && config.ladder->axis == mcts::LadderAxis::kIterations) {
+      for (double level : config.ladder->levels) {
         if (auto s = CapAt(static_cast<int>(level), limits.max_iterations, "ladder.levels"); !s) {
           return std::unexpected(s.error());
         }
       }
     }
-    if (auto s = CapAt(config->env.max_steps, limits.max_episode_steps, "env.max_steps"); !s) {
+    if (auto s = CapAt(config.env.max_steps, limits.max_episode_steps, "env.max_steps"); !s) {
       return std::unexpected(s.error());
     }
     const int candidates = static_cast<int>(request.at("rewards").size());
-    if (auto s = CheckRankWork(*config, candidates, limits); !s) return std::unexpected(s.error());
-    return mcts::ToJson(*config);
+    RA_TRY(CheckRankWork(config, candidates, limits));
+    return mcts::ToJson(config);
   }
 
   Result<JobOutput> Run(const JobContext& ctx) const override {
-    auto config = mcts::RankConfigFromJson(WithoutGenericKeys(ctx.config));
-    if (!config) return std::unexpected(config.error());
-    config->threads = ctx.threads;
+    RA_ASSIGN_OR_RETURN(auto config, mcts::RankConfigFromJson(WithoutGenericKeys(ctx.config)));
+    config.threads = ctx.threads;
     std::vector<mcts::Candidate> candidates;
     for (const auto& entry : ctx.config.at("rewards")) {
-      auto compiled = CompileEntry(entry);
-      if (!compiled) return std::unexpected(compiled.error());
-      candidates.push_back({entry.at("name").get<std::string>(), *compiled});
+      RA_ASSIGN_OR_RETURN(auto compiled, CompileEntry(entry));
+      candidates.push_back({entry.at("name").get<std::string>(), compiled});
     }
-    auto report = mcts::Rank(candidates, *config, ctx.control, baselines::StandardReferences());
-    if (!report) return std::unexpected(report.error());
+    RA_ASSIGN_OR_RETURN(auto report, mcts::Rank(candidates, config, ctx.control, baselines::StandardReferences()));
     JobOutput out;
-    out.result = mcts::ToJson(*report, false);
-    out.sim_steps = report->sim_steps;
-    out.artifacts.push_back({"report.json", "report", "application/json", DumpJson(mcts::ToJson(*report, true)), ""});
-    out.artifacts.push_back({"ranking.csv", "report", "text/csv", RankingCsv(*report), ""});
-    AddFirstTrackArtifacts(candidates, *config, *report, ctx, out);
+    out.result = mcts::ToJson(report, false);
+    out.sim_steps = report.sim_steps;
+    out.artifacts.push_back({"report.json", "report", "application/json", DumpJson(mcts::ToJson(report, true)), ""});
+    out.artifacts.push_back({"ranking.csv", "report", "text/csv", RankingCsv(report), ""});
+    AddFirstTrackArtifacts(candidates, config, report, ctx, out);
     return out;
   }
 

@@ -75,9 +75,8 @@ nlohmann::json Describe(const reward::CompiledReward& r, const reward::AuditRepo
 
 Result<CheckedReward> CheckReward(std::string_view source, const nlohmann::json* params,
                                   const sim::EnvConfig& env, std::string_view field) {
-  auto overrides = ReadOverrides(params, field);
-  if (!overrides) return std::unexpected(overrides.error());
-  auto compiled = reward::Compile(source, *overrides);
+  RA_ASSIGN_OR_RETURN(auto overrides, ReadOverrides(params, field));
+  auto compiled = reward::Compile(source, overrides);
   if (!compiled) {
     Error e = compiled.error();
     if (e.kind == ErrorKind::kInvalidArgument && !e.field.empty()) {
@@ -90,13 +89,12 @@ Result<CheckedReward> CheckReward(std::string_view source, const nlohmann::json*
                                  Prefixed(field, "source")});
   }
   auto shared = std::make_shared<const reward::CompiledReward>(std::move(*compiled));
-  auto audit = reward::Audit(*shared, sim::AuditBoxFor(env));
-  if (!audit) return std::unexpected(audit.error());
+  RA_ASSIGN_OR_RETURN(auto audit, reward::Audit(*shared, sim::AuditBoxFor(env)));
   CheckedReward out;
   out.compiled = shared;
   out.params = nlohmann::json::object();
-  for (const auto& [name, value] : *overrides) out.params[name] = value;
-  out.description = Describe(*shared, *audit);
+  for (const auto& [name, value] : overrides) out.params[name] = value;
+  out.description = Describe(*shared, audit);
   return out;
 }
 
@@ -105,11 +103,9 @@ Result<std::shared_ptr<const reward::CompiledReward>> CompileEntry(const nlohman
     return MakeError(ErrorKind::kInternal, "bad_entry", "stored reward entry has no source");
   }
   const nlohmann::json* params = entry.contains("params") ? &entry["params"] : nullptr;
-  auto overrides = ReadOverrides(params, "");
-  if (!overrides) return std::unexpected(overrides.error());
-  auto compiled = reward::Compile(entry["source"].get<std::string>(), *overrides);
-  if (!compiled) return std::unexpected(compiled.error());
-  return std::make_shared<const reward::CompiledReward>(std::move(*compiled));
+  RA_ASSIGN_OR_RETURN(auto overrides, ReadOverrides(params, ""));
+  RA_ASSIGN_OR_RETURN(auto compiled, reward::Compile(entry["source"].get<std::string>(), overrides));
+  return std::make_shared<const reward::CompiledReward>(std::move(compiled));
 }
 
 }  // namespace ra::service

@@ -38,16 +38,14 @@ Result<TrainConfig> ReadConfig(const nlohmann::json& j) {
     }
   }
   if (j.contains("env")) {
-    auto env = sim::EnvConfigFromJson(j["env"]);
-    if (!env) return std::unexpected(env.error());
-    c.env = *env;
+    RA_ASSIGN_OR_RETURN(auto env, sim::EnvConfigFromJson(j["env"]));
+    c.env = env;
   }
   dqn::DqnConfig base;
   base.env = c.env;
   if (j.contains("dqn")) {
-    auto d = dqn::DqnConfigFromJson(j["dqn"], base);
-    if (!d) return std::unexpected(d.error());
-    c.dqn = *d;
+    RA_ASSIGN_OR_RETURN(auto d, dqn::DqnConfigFromJson(j["dqn"], base));
+    c.dqn = d;
   } else {
     c.dqn = base;
   }
@@ -56,7 +54,7 @@ Result<TrainConfig> ReadConfig(const nlohmann::json& j) {
     Status s = t.Unsigned("seed", c.seed0);
     if (s) s = t.Integer("count", c.tracks);
     if (s) s = t.RejectUnknown();
-    if (!s) return std::unexpected(s.error());
+    RA_TRY(s);
   }
   if (c.tracks < 1) return FieldError("tracks.count", "must be at least 1");
   if (!dqn::IsEvaluationSeedRange(c.seed0, static_cast<std::uint64_t>(c.tracks))) {
@@ -74,52 +72,47 @@ class TrainKind final : public JobKind {
   std::string_view Name() const override { return "train"; }
 
   Result<nlohmann::json> Normalize(const nlohmann::json& request, const JobLimits& limits) const override {
-    auto c = ReadConfig(request);
-    if (!c) return std::unexpected(c.error());
-    if (auto s = CapAt(c->tracks, limits.max_tracks, "tracks.count"); !s) return std::unexpected(s.error());
-    if (auto s = CapAt(c->dqn.steps, limits.max_train_steps, "dqn.steps"); !s) return std::unexpected(s.error());
-    if (auto s = CapAt(c->env.max_steps, limits.max_episode_steps, "env.max_steps"); !s) return std::unexpected(s.error());
-    if (auto s = CapAt(c->dqn.env.max_steps, limits.max_episode_steps, "dqn.env.max_steps"); !s) {
+    RA_ASSIGN_OR_RETURN(auto c, ReadConfig(request));
+    RA_TRY(CapAt(c.tracks, limits.max_tracks, "tracks.count"));
+    RA_TRY(CapAt(c.dqn.steps, limits.max_train_steps, "dqn.steps"));
+    RA_TRY(CapAt(c.env.max_steps, limits.max_episode_steps, "env.max_steps"));
+    if (auto s = CapAt(c.dqn.env.max_steps, limits.max_episode_steps, "dqn.env.max_steps"); !s) {
       return std::unexpected(s.error());
     }
-    if (auto s = CheckEnvSense(c->env, "env", limits); !s) return std::unexpected(s.error());
-    if (auto s = CheckDqnWork(c->dqn, c->tracks, c->env.max_steps, limits); !s) return std::unexpected(s.error());
-    return ToJson(*c);
+    RA_TRY(CheckEnvSense(c.env, "env", limits));
+    RA_TRY(CheckDqnWork(c.dqn, c.tracks, c.env.max_steps, limits));
+    return ToJson(c);
   }
 
   Result<JobOutput> Run(const JobContext& ctx) const override {
-    auto c = ReadConfig(ctx.config);
-    if (!c) return std::unexpected(c.error());
+    RA_ASSIGN_OR_RETURN(auto c, ReadConfig(ctx.config));
     const nlohmann::json& entry = ctx.config.at("rewards").at(0);
-    auto reward = CompileEntry(entry);
-    if (!reward) return std::unexpected(reward.error());
+    RA_ASSIGN_OR_RETURN(auto reward, CompileEntry(entry));
     const std::string name = entry.at("name").get<std::string>();
 
     // Training is ~90 % of the work, evaluation the rest.
     RunControl train_ctl{[&ctx](double f) { ctx.control.Progress(0.9 * f); }, ctx.control.cancel};
-    auto trained = dqn::Train(*reward, c->dqn, train_ctl);
-    if (!trained) return std::unexpected(trained.error());
-    auto net = std::make_shared<const dqn::Mlp>(trained->network);
+    RA_ASSIGN_OR_RETURN(auto trained, dqn::Train(reward, c.dqn, train_ctl));
+    auto net = std::make_shared<const dqn::Mlp>(trained.network);
     RunControl eval_ctl{[&ctx](double f) { ctx.control.Progress(0.9 + 0.1 * f); }, ctx.control.cancel};
-    sim::EvaluationPlan plan{c->env, c->seed0, c->tracks, ctx.threads};
-    auto stats = dqn::Evaluate(net, name, *reward, plan, eval_ctl);
-    if (!stats) return std::unexpected(stats.error());
+    sim::EvaluationPlan plan{c.env, c.seed0, c.tracks, ctx.threads};
+    RA_ASSIGN_OR_RETURN(auto stats, dqn::Evaluate(net, name, reward, plan, eval_ctl));
 
-    nlohmann::json training = {{"env_steps", trained->env_steps}, {"updates", trained->updates},
-                               {"episodes", trained->episodes},   {"wall_s", trained->wall_s},
-                               {"steps_per_s", trained->steps_per_s}};
-    dqn::Checkpoint checkpoint{trained->config, trained->network, name, entry.at("source").get<std::string>(), training};
+    nlohmann::json training = {{"env_steps", trained.env_steps}, {"updates", trained.updates},
+                               {"episodes", trained.episodes},   {"wall_s", trained.wall_s},
+                               {"steps_per_s", trained.steps_per_s}};
+    dqn::Checkpoint checkpoint{trained.config, trained.network, name, entry.at("source").get<std::string>(), training};
     JobOutput out;
     const std::string model_id = NewId("art");
     out.result = {{"reward", name},
                   {"training", training},
-                  {"evaluation", sim::ToJson(*stats, false)},
+                  {"evaluation", sim::ToJson(stats, false)},
                   {"model", {{"id", model_id}, {"href", "/v1/artifacts/" + model_id}, {"act", "/v1/models/" + model_id + "/act"}}}};
-    out.sim_steps = trained->env_steps + stats->sim_steps;
+    out.sim_steps = trained.env_steps + stats.sim_steps;
     out.artifacts.push_back({"model.radqn", "model", "application/octet-stream", dqn::SerializeCheckpoint(checkpoint), model_id});
-    out.artifacts.push_back({"curve.csv", "curve", "text/csv", dqn::ToCsv(trained->curve), ""});
-    out.artifacts.push_back({"curve.json", "curve", "application/json", DumpJson(dqn::ToJson(trained->curve)), ""});
-    out.artifacts.push_back({"evaluation.json", "report", "application/json", DumpJson(sim::ToJson(*stats, true)), ""});
+    out.artifacts.push_back({"curve.csv", "curve", "text/csv", dqn::ToCsv(trained.curve), ""});
+    out.artifacts.push_back({"curve.json", "curve", "application/json", DumpJson(dqn::ToJson(trained.curve)), ""});
+    out.artifacts.push_back({"evaluation.json", "report", "application/json", DumpJson(sim::ToJson(stats, true)), ""});
     return out;
   }
 };

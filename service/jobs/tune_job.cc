@@ -19,21 +19,20 @@ Result<baselines::TuneConfig> ReadConfig(const nlohmann::json& config) {
   baselines::TuneConfig c;
   nlohmann::json rank = WithoutGenericKeys(config);
   rank.erase("tune");
-  auto r = mcts::RankConfigFromJson(rank, baselines::TuneConfig::DefaultRank());
-  if (!r) return std::unexpected(r.error());
-  c.rank = *r;
+  RA_ASSIGN_OR_RETURN(auto r, mcts::RankConfigFromJson(rank, baselines::TuneConfig::DefaultRank()));
+  c.rank = r;
   if (config.contains("tune")) {
     JsonReader t(config["tune"], "tune");
     std::string algorithm(solvers::BoxAlgorithmName(c.algorithm));
     Status s = t.Integer("budget", c.budget);
     if (s) s = t.String("algorithm", algorithm);
     if (s) s = t.RejectUnknown();
-    if (!s) return std::unexpected(s.error());
+    RA_TRY(s);
     auto a = solvers::BoxAlgorithmFromName(algorithm);
     if (!a) return FieldError("tune.algorithm", "must be one of bobyqa, direct-l");
     c.algorithm = *a;
   }
-  if (auto s = c.Validate(); !s) return std::unexpected(s.error());
+  RA_TRY(c.Validate());
   return c;
 }
 
@@ -42,42 +41,38 @@ class TuneKind final : public JobKind {
   std::string_view Name() const override { return "tune"; }
 
   Result<nlohmann::json> Normalize(const nlohmann::json& request, const JobLimits& limits) const override {
-    auto c = ReadConfig(request);
-    if (!c) return std::unexpected(c.error());
-    if (auto s = CapAt(c->budget, limits.max_tune_evaluations, "tune.budget"); !s) return std::unexpected(s.error());
-    if (auto s = CapAt(c->rank.tracks, limits.max_tracks, "tracks.count"); !s) return std::unexpected(s.error());
-    if (auto s = CapAt(c->rank.mcts.iterations, limits.max_iterations, "mcts.iterations"); !s) {
+    RA_ASSIGN_OR_RETURN(auto c, ReadConfig(request));
+    RA_TRY(CapAt(c.budget, limits.max_tune_evaluations, "tune.budget"));
+    RA_TRY(CapAt(c.rank.tracks, limits.max_tracks, "tracks.count"));
+    if (auto s = CapAt(c.rank.mcts.iterations, limits.max_iterations, "mcts.iterations"); !s) {
       return std::unexpected(s.error());
     }
-    if (auto s = CapAt(c->rank.env.max_steps, limits.max_episode_steps, "env.max_steps"); !s) {
+    if (auto s = CapAt(c.rank.env.max_steps, limits.max_episode_steps, "env.max_steps"); !s) {
       return std::unexpected(s.error());
     }
-    if (auto s = CheckRankWork(c->rank, 1, limits, c->budget, "tune.budget"); !s) return std::unexpected(s.error());
-    nlohmann::json out = mcts::ToJson(c->rank);
-    out["tune"] = {{"budget", c->budget}, {"algorithm", std::string(solvers::BoxAlgorithmName(c->algorithm))}};
+    RA_TRY(CheckRankWork(c.rank, 1, limits, c.budget, "tune.budget"));
+    nlohmann::json out = mcts::ToJson(c.rank);
+    out["tune"] = {{"budget", c.budget}, {"algorithm", std::string(solvers::BoxAlgorithmName(c.algorithm))}};
     return out;
   }
 
   Result<JobOutput> Run(const JobContext& ctx) const override {
-    auto c = ReadConfig(ctx.config);
-    if (!c) return std::unexpected(c.error());
-    c->rank.threads = ctx.threads;
+    RA_ASSIGN_OR_RETURN(auto c, ReadConfig(ctx.config));
+    c.rank.threads = ctx.threads;
     const nlohmann::json& entry = ctx.config.at("rewards").at(0);
     std::string source = entry.at("source").get<std::string>();
     reward::ParamOverrides overrides;
     const nlohmann::json params = entry.value("params", nlohmann::json::object());
     for (const auto& [k, v] : params.items()) overrides[k] = v.get<double>();
     if (!overrides.empty()) {  // the given overrides are the search's starting point
-      auto rewritten = baselines::RewriteParams(source, overrides);
-      if (!rewritten) return std::unexpected(rewritten.error());
-      source = std::move(*rewritten);
+      RA_ASSIGN_OR_RETURN(auto rewritten, baselines::RewriteParams(source, overrides));
+      source = std::move(rewritten);
     }
-    auto result = baselines::Tune(source, *c, ctx.control);
-    if (!result) return std::unexpected(result.error());
+    RA_ASSIGN_OR_RETURN(auto result, baselines::Tune(source, c, ctx.control));
     JobOutput out;
-    out.result = baselines::ToJson(*result);
+    out.result = baselines::ToJson(result);
     out.artifacts.push_back({"tune.json", "report", "application/json", DumpJson(out.result), ""});
-    out.artifacts.push_back({"tuned.rwd", "report", "text/plain; charset=utf-8", result->rewritten_source, ""});
+    out.artifacts.push_back({"tuned.rwd", "report", "text/plain; charset=utf-8", result.rewritten_source, ""});
     return out;
   }
 };

@@ -104,12 +104,10 @@ Result<int> CurrentVersion(sqlite::Connection& conn) {
       !s) {
     return std::unexpected(s.error());
   }
-  auto stmt = conn.Prepare("SELECT COALESCE(MAX(version), 0) FROM schema_migrations");
-  if (!stmt) return std::unexpected(stmt.error());
-  auto row = (*stmt)->Step();
-  if (!row) return std::unexpected(row.error());
-  const int version = static_cast<int>((*stmt)->Int(0));
-  (*stmt)->Reset();
+  RA_ASSIGN_OR_RETURN(auto stmt, conn.Prepare("SELECT COALESCE(MAX(version), 0) FROM schema_migrations"));
+  RA_TRY(stmt->Step());
+  const int version = static_cast<int>(stmt->Int(0));
+  stmt->Reset();
   return version;
 }
 
@@ -130,7 +128,7 @@ Result<int> ApplyMigrations(sqlite::Connection& conn) {
   for (const Migration& m : kMigrations) {
     if (m.version <= *current) continue;
     sqlite::Transaction tx(conn);
-    if (auto s = tx.Begin(); !s) return std::unexpected(s.error());
+    RA_TRY(tx.Begin());
     // Another process may have migrated while we waited for the write lock.
     auto again = CurrentVersion(conn);
     if (!again) return again;
@@ -139,12 +137,11 @@ Result<int> ApplyMigrations(sqlite::Connection& conn) {
       return MakeError(ErrorKind::kIo, "migration_failed",
                        "migration " + std::to_string(m.version) + " failed: " + s.error().message);
     }
-    auto ins = conn.Prepare(
-        "INSERT INTO schema_migrations (version, description, applied_at) VALUES (?, ?, ?)");
-    if (!ins) return std::unexpected(ins.error());
-    (*ins)->Bind(1, std::int64_t{m.version}).Bind(2, m.description).Bind(3, NowRfc3339());
-    if (auto s = (*ins)->Run(); !s) return std::unexpected(s.error());
-    if (auto s = tx.Commit(); !s) return std::unexpected(s.error());
+    RA_ASSIGN_OR_RETURN(auto ins, conn.Prepare(
+        "INSERT INTO schema_migrations (version, description, applied_at) VALUES (?, ?, ?)"));
+    ins->Bind(1, std::int64_t{m.version}).Bind(2, m.description).Bind(3, NowRfc3339());
+    RA_TRY(ins->Run());
+    RA_TRY(tx.Commit());
   }
   return LatestSchemaVersion();
 }

@@ -109,9 +109,8 @@ Result<bool> Statement::Step() {
 
 Status Statement::Run() {
   for (;;) {
-    auto row = Step();
-    if (!row) return std::unexpected(row.error());
-    if (!*row) return {};
+    RA_ASSIGN_OR_RETURN(auto row, Step());
+    if (!row) return {};
   }
 }
 

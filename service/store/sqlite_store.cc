@@ -79,11 +79,6 @@ std::unexpected<Error> NotFound(std::string_view what, std::string_view id) {
   if (!var##_r) return std::unexpected(var##_r.error()); \
   Statement& var = **var##_r
 
-#define RA_TRY(expr)                                   \
-  do {                                                 \
-    if (auto _s = (expr); !_s) return std::unexpected(_s.error()); \
-  } while (0)
-
 std::int64_t NowMs() {
   return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
       .count();

@@ -29,9 +29,8 @@ WebhookRecord Read(const Statement& s) {
 Result<std::vector<WebhookRecord>> Collect(Statement& q) {
   std::vector<WebhookRecord> out;
   for (;;) {
-    auto row = q.Step();
-    if (!row) return std::unexpected(row.error());
-    if (!*row) break;
+    RA_ASSIGN_OR_RETURN(auto row, q.Step());
+    if (!row) break;
     out.push_back(Read(q));
   }
   return out;
@@ -46,45 +45,41 @@ Result<WebhookRecord> InsertWebhook(ConnectionPool& pool, std::string_view job_i
   w.job_id = std::string(job_id);
   w.url = std::string(url);
   w.created_at = w.updated_at = NowRfc3339();
-  auto q = c->Prepare(
-      "INSERT INTO webhooks (id, job_id, url, state, created_at, updated_at) VALUES (?, ?, ?, 'pending', ?, ?)");
-  if (!q) return std::unexpected(q.error());
-  (*q)->Bind(1, w.id).Bind(2, w.job_id).Bind(3, w.url).Bind(4, w.created_at).Bind(5, w.updated_at);
-  if (auto s = (*q)->Run(); !s) return std::unexpected(s.error());
+  RA_ASSIGN_OR_RETURN(auto q, c->Prepare(
+      "INSERT INTO webhooks (id, job_id, url, state, created_at, updated_at) VALUES (?, ?, ?, 'pending', ?, ?)"));
+  q->Bind(1, w.id).Bind(2, w.job_id).Bind(3, w.url).Bind(4, w.created_at).Bind(5, w.updated_at);
+  RA_TRY(q->Run());
   return w;
 }
 
 Result<std::vector<WebhookRecord>> DueWebhooks(ConnectionPool& pool, std::int64_t now_ms, int limit) {
   auto c = pool.Reader();
-  auto q = c->Prepare(std::string("SELECT ") + kColumns +
+  RA_ASSIGN_OR_RETURN(auto q, c->Prepare(std::string("SELECT ") + kColumns +
                       " FROM webhooks w JOIN jobs j ON j.id = w.job_id"
                       " WHERE w.state = 'pending' AND w.next_attempt_ms <= ?"
                       " AND j.state IN ('succeeded', 'failed', 'cancelled')"
-                      " ORDER BY w.next_attempt_ms, w.seq LIMIT ?");
-  if (!q) return std::unexpected(q.error());
-  (*q)->Bind(1, now_ms).Bind(2, std::int64_t{limit});
-  return Collect(**q);
+                      " ORDER BY w.next_attempt_ms, w.seq LIMIT ?"));
+  q->Bind(1, now_ms).Bind(2, std::int64_t{limit});
+  return Collect(*q);
 }
 
 Status RecordWebhookAttempt(ConnectionPool& pool, const WebhookRecord& hook) {
   auto c = pool.Writer();
   const std::string now = NowRfc3339();
-  auto q = c->Prepare(
+  RA_ASSIGN_OR_RETURN(auto q, c->Prepare(
       "UPDATE webhooks SET attempts = ?, last_status = ?, last_error = ?, state = ?, next_attempt_ms = ?,"
-      " updated_at = ?, delivered_at = ? WHERE id = ?");
-  if (!q) return std::unexpected(q.error());
-  (*q)->Bind(1, std::int64_t{hook.attempts}).Bind(2, std::int64_t{hook.last_status}).Bind(3, hook.last_error);
-  (*q)->Bind(4, hook.state).Bind(5, hook.next_attempt_ms).Bind(6, now);
-  (*q)->BindTextOrNull(7, hook.state == "delivered" ? now : std::string()).Bind(8, hook.id);
-  return (*q)->Run();
+      " updated_at = ?, delivered_at = ? WHERE id = ?"));
+  q->Bind(1, std::int64_t{hook.attempts}).Bind(2, std::int64_t{hook.last_status}).Bind(3, hook.last_error);
+  q->Bind(4, hook.state).Bind(5, hook.next_attempt_ms).Bind(6, now);
+  q->BindTextOrNull(7, hook.state == "delivered" ? now : std::string()).Bind(8, hook.id);
+  return q->Run();
 }
 
 Result<std::vector<WebhookRecord>> ListWebhooks(ConnectionPool& pool, std::string_view job_id) {
   auto c = pool.Reader();
-  auto q = c->Prepare(std::string("SELECT ") + kColumns + " FROM webhooks w WHERE w.job_id = ? ORDER BY w.seq");
-  if (!q) return std::unexpected(q.error());
-  (*q)->Bind(1, job_id);
-  return Collect(**q);
+  RA_ASSIGN_OR_RETURN(auto q, c->Prepare(std::string("SELECT ") + kColumns + " FROM webhooks w WHERE w.job_id = ? ORDER BY w.seq"));
+  q->Bind(1, job_id);
+  return Collect(*q);
 }
 
 }  // namespace ra::service::sqlite

@@ -88,13 +88,11 @@ Result<std::uint64_t> QuerySeed(const HttpRequest& req, std::string_view key, st
 }
 
 Result<std::string> ArtifactText(ServiceContext& ctx, const std::string& job_id, std::string_view name) {
-  auto list = ctx.store.ListArtifacts(job_id);
-  if (!list) return std::unexpected(list.error());
-  for (const auto& a : *list) {
+  RA_ASSIGN_OR_RETURN(auto list, ctx.store.ListArtifacts(job_id));
+  for (const auto& a : list) {
     if (a.name != name) continue;
-    auto full = ctx.store.GetArtifact(a.id);
-    if (!full) return std::unexpected(full.error());
-    return std::move(full->data);
+    RA_ASSIGN_OR_RETURN(auto full, ctx.store.GetArtifact(a.id));
+    return std::move(full.data);
   }
   return std::unexpected(Err(ErrorKind::kNotFound, "no_artifact", "no artifact " + std::string(name)));
 }
@@ -145,16 +143,14 @@ void SortByRanking(std::vector<plots::CandidatePath>& paths, const nlohmann::jso
 }
 
 Result<std::string> TrajectoriesPlot(PlotState& st, const JobData& job, const HttpRequest& req) {
-  auto seed = QuerySeed(req, "seed", Seed0(job.config));
-  if (!seed) return std::unexpected(seed.error());
-  if (auto s = CheckSeedInJob(job.config, *seed); !s) return std::unexpected(s.error());
+  RA_ASSIGN_OR_RETURN(auto seed, QuerySeed(req, "seed", Seed0(job.config)));
+  RA_TRY(CheckSeedInJob(job.config, seed));
   std::vector<plots::CandidatePath> paths;
   std::optional<nlohmann::json> stored;
-  if (*seed == Seed0(job.config)) stored = ArtifactJson(st.ctx, job.record.id, "trajectories.json");
+  if (seed == Seed0(job.config)) stored = ArtifactJson(st.ctx, job.record.id, "trajectories.json");
   if (stored) {
-    auto p = plots::PathsFromJson(*stored);
-    if (!p) return std::unexpected(p.error());
-    paths = std::move(*p);
+    RA_ASSIGN_OR_RETURN(auto p, plots::PathsFromJson(*stored));
+    paths = std::move(p);
   } else {
     const sim::EnvConfig env = EnvOf(job.config);
     const auto n = static_cast<int>(plots::ArrayOr(job.config, "rewards").size());
@@ -167,25 +163,22 @@ Result<std::string> TrajectoriesPlot(PlotState& st, const JobData& job, const Ht
     }
     std::unique_lock lock(st.replay_mu, std::try_to_lock);
     if (!lock) return std::unexpected(Err(ErrorKind::kUnavailable, "plot_busy", "another plot is being computed; retry"));
-    auto p = ReplayTrajectories(job.config, *seed);
-    if (!p) return std::unexpected(p.error());
-    paths = std::move(*p);
+    RA_ASSIGN_OR_RETURN(auto p, ReplayTrajectories(job.config, seed));
+    paths = std::move(p);
   }
   SortByRanking(paths, job.result);
   const sim::EnvConfig env = EnvOf(job.config);
-  const sim::Track track = sim::Track::Generate(*seed, env);
-  plots::TrajectoryPlot plot{*seed, env.lane_half_width, std::move(paths), std::nullopt};
+  const sim::Track track = sim::Track::Generate(seed, env);
+  plots::TrajectoryPlot plot{seed, env.lane_half_width, std::move(paths), std::nullopt};
   return plots::TrajectoriesSvg(track, plot);
 }
 
 Result<std::string> TreePlot(PlotState& st, const JobData& job, const HttpRequest& req) {
-  auto seed = QuerySeed(req, "seed", Seed0(job.config));
-  if (!seed) return std::unexpected(seed.error());
-  if (auto s = CheckSeedInJob(job.config, *seed); !s) return std::unexpected(s.error());
-  auto step = QuerySeed(req, "step", 0);
-  if (!step) return std::unexpected(step.error());
+  RA_ASSIGN_OR_RETURN(auto seed, QuerySeed(req, "seed", Seed0(job.config)));
+  RA_TRY(CheckSeedInJob(job.config, seed));
+  RA_ASSIGN_OR_RETURN(auto step, QuerySeed(req, "step", 0));
   const sim::EnvConfig env = EnvOf(job.config);
-  if (*step >= static_cast<std::uint64_t>(env.max_steps)) {
+  if (step >= static_cast<std::uint64_t>(env.max_steps)) {
     return std::unexpected(Err(ErrorKind::kInvalidArgument, "step_out_of_range",
                                "step: must be below env.max_steps (" + std::to_string(env.max_steps) + ")", "step"));
   }
@@ -195,13 +188,13 @@ Result<std::string> TreePlot(PlotState& st, const JobData& job, const HttpReques
                                     ? std::string(*req.Query("candidate"))
                                     : winner;
   std::optional<nlohmann::json> tree;
-  if (*step == 0 && *seed == Seed0(job.config) && candidate == winner) {
+  if (step == 0 && seed == Seed0(job.config) && candidate == winner) {
     if (auto doc = ArtifactJson(st.ctx, job.record.id, "tree.json")) {
       if (auto t = plots::SelectTree(*doc, "", nullptr)) tree = *t;
     }
   }
   if (!tree) {
-    if (ReplayCost(job.config, 1, static_cast<int>(*step) + 1) > kMaxReplaySimSteps) {
+    if (ReplayCost(job.config, 1, static_cast<int>(step) + 1) > kMaxReplaySimSteps) {
       return std::unexpected(Err(ErrorKind::kLimit, "plot_too_expensive",
                                  "re-driving to this step would take over " + std::to_string(kMaxReplaySimSteps) +
                                      " simulator steps",
@@ -209,11 +202,10 @@ Result<std::string> TreePlot(PlotState& st, const JobData& job, const HttpReques
     }
     std::unique_lock lock(st.replay_mu, std::try_to_lock);
     if (!lock) return std::unexpected(Err(ErrorKind::kUnavailable, "plot_busy", "another plot is being computed; retry"));
-    auto t = ReplayTree(job.config, *seed, candidate, static_cast<int>(*step));
-    if (!t) return std::unexpected(t.error());
-    tree = std::move(*t);
+    RA_ASSIGN_OR_RETURN(auto t, ReplayTree(job.config, seed, candidate, static_cast<int>(step)));
+    tree = std::move(t);
   }
-  return plots::TreeSvg(*tree, candidate + " · seed " + std::to_string(*seed));
+  return plots::TreeSvg(*tree, candidate + " · seed " + std::to_string(seed));
 }
 
 // A rank job has a ladder plot only when it was submitted with a "ladder".
@@ -263,24 +255,22 @@ const nlohmann::json* MpcEntry(const nlohmann::json& result, std::optional<std::
 Result<std::string> MpcPlot(PlotState& st, const JobData& job, const HttpRequest& req) {
   std::optional<std::uint64_t> want;
   if (req.Query("seed") && !req.Query("seed")->empty()) {
-    auto s = QuerySeed(req, "seed", 0);
-    if (!s) return std::unexpected(s.error());
-    want = *s;
+    RA_ASSIGN_OR_RETURN(auto s, QuerySeed(req, "seed", 0));
+    want = s;
   }
   const std::optional<nlohmann::json> detail = ArtifactJson(st.ctx, job.record.id, "mpc.json");
   const nlohmann::json* entry = MpcEntry(detail ? *detail : job.result, want);
-  auto data = plots::MpcFromJson(*entry);
-  if (!data) return std::unexpected(data.error());
+  RA_ASSIGN_OR_RETURN(auto data, plots::MpcFromJson(*entry));
   std::uint64_t seed = Seed0(job.config);
   if (entry->contains("seed") && (*entry)["seed"].is_number_unsigned()) seed = (*entry)["seed"].get<std::uint64_t>();
   if (want && seed != *want) {
     return std::unexpected(Err(ErrorKind::kNotFound, "seed_not_in_job", "this mpc job has no track " + std::to_string(*want), "seed"));
   }
   const sim::EnvConfig env = EnvOf(job.config);
-  data->seed = seed;
-  data->lane_half_width = env.lane_half_width;
-  data->delta_max = env.delta_max;
-  return plots::MpcSvg(sim::Track::Generate(seed, env), *data);
+  data.seed = seed;
+  data.lane_half_width = env.lane_half_width;
+  data.delta_max = env.delta_max;
+  return plots::MpcSvg(sim::Track::Generate(seed, env), data);
 }
 
 // --- the route -----------------------------------------------------------------------

@@ -29,14 +29,12 @@ std::int64_t ReplayCost(const nlohmann::json& config, int candidates, int steps)
 }
 
 Result<std::vector<plots::CandidatePath>> ReplayTrajectories(const nlohmann::json& config, std::uint64_t seed) {
-  auto c = ConfigOf(config);
-  if (!c) return std::unexpected(c.error());
+  RA_ASSIGN_OR_RETURN(auto c, ConfigOf(config));
   std::vector<plots::CandidatePath> out;
   for (const auto& entry : config.at("rewards")) {
-    auto reward = CompileEntry(entry);
-    if (!reward) return std::unexpected(reward.error());
-    sim::LaneEnv env = sim::LaneEnv::ForSeed(seed, c->env, *reward);
-    mcts::MctsPolicy policy(c->mcts);
+    RA_ASSIGN_OR_RETURN(auto reward, CompileEntry(entry));
+    sim::LaneEnv env = sim::LaneEnv::ForSeed(seed, c.env, reward);
+    mcts::MctsPolicy policy(c.mcts);
     const sim::EpisodeResult r = sim::RunEpisode(env, policy, {.record_trace = true});
     out.push_back(plots::PathFromTrace(entry.at("name").get<std::string>(), r.trace));
   }
@@ -45,14 +43,12 @@ Result<std::vector<plots::CandidatePath>> ReplayTrajectories(const nlohmann::jso
 
 Result<nlohmann::json> ReplayTree(const nlohmann::json& config, std::uint64_t seed, const std::string& candidate,
                                   int step) {
-  auto c = ConfigOf(config);
-  if (!c) return std::unexpected(c.error());
+  RA_ASSIGN_OR_RETURN(auto c, ConfigOf(config));
   for (const auto& entry : config.at("rewards")) {
     if (entry.at("name").get<std::string>() != candidate) continue;
-    auto reward = CompileEntry(entry);
-    if (!reward) return std::unexpected(reward.error());
-    sim::LaneEnv env = sim::LaneEnv::ForSeed(seed, c->env, *reward);
-    mcts::MctsPolicy policy(c->mcts, step);
+    RA_ASSIGN_OR_RETURN(auto reward, CompileEntry(entry));
+    sim::LaneEnv env = sim::LaneEnv::ForSeed(seed, c.env, reward);
+    mcts::MctsPolicy policy(c.mcts, step);
     env.Reset();
     policy.BeginEpisode(env);
     while (!env.done()) {

@@ -83,13 +83,12 @@ Result<std::string> ReadNotify(const nlohmann::json& notify, const std::vector<s
   }
   if (!notify.contains("url") || !notify["url"].is_string()) return FieldError("notify.url", "must be a URL string");
   const std::string url = notify["url"].get<std::string>();
-  auto parsed = ParseWebhookUrl(url);
-  if (!parsed) return std::unexpected(parsed.error());
+  RA_ASSIGN_OR_RETURN(auto parsed, ParseWebhookUrl(url));
   if (allow.empty()) {
     return FieldError("notify.url", "webhooks are off on this server (it was started without --webhook-allow)");
   }
-  if (!Allowed(*parsed, allow)) {
-    return FieldError("notify.url", "destination " + parsed->host + ":" + std::to_string(parsed->port) +
+  if (!Allowed(parsed, allow)) {
+    return FieldError("notify.url", "destination " + parsed.host + ":" + std::to_string(parsed.port) +
                                         " is not in this server's webhook allowlist");
   }
   return url;

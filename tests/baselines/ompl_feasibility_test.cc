@@ -24,8 +24,9 @@ TEST(OmplFeasibilityTest, EasyTrackIsFeasibleAndPathStaysInLane) {
   FeasibilityConfig c;
   c.distance = 60;
   c.time_limit_s = 3;
-  const FeasibilityResult r = CheckFeasibility(track, env, c);
-  EXPECT_TRUE(r.feasible) << r.status << ", reached " << r.reached_s << " m";
+  const FeasibilityResult r = CheckFeasibility(track, env, c).value();
+  EXPECT_TRUE(r.feasible) << FeasibilityStatusName(r.status) << " (" << r.detail << "), reached " << r.reached_s
+                          << " m";
   ASSERT_FALSE(r.path.empty());
   EXPECT_GE(r.reached_s, c.distance);
   std::printf("first solution after %.3f s, %d tree states, %d iterations\n", r.time_s, r.tree_states, r.iterations);
@@ -37,7 +38,7 @@ TEST(OmplFeasibilityTest, EasyTrackIsFeasibleAndPathStaysInLane) {
     EXPECT_LE(std::abs(p.ddelta), env.steer_step + 1e-12);
   }
   // Same inputs, same path (stopped at the first solution, not by the clock).
-  const FeasibilityResult again = CheckFeasibility(track, env, c);
+  const FeasibilityResult again = CheckFeasibility(track, env, c).value();
   ASSERT_EQ(again.path.size(), r.path.size());
   EXPECT_EQ(again.path.back().x, r.path.back().x);
 }
@@ -52,7 +53,7 @@ TEST(OmplFeasibilityTest, ImpossibleTrackIsNotFoundWithinTheLimit) {
   FeasibilityConfig c;
   c.distance = 250;
   c.time_limit_s = 2;
-  const FeasibilityResult r = CheckFeasibility(track, env, c);
+  const FeasibilityResult r = CheckFeasibility(track, env, c).value();
   EXPECT_FALSE(r.feasible);
   EXPECT_LT(r.reached_s, c.distance);
   EXPECT_LT(r.time_s, c.time_limit_s + 2);
