@@ -4,6 +4,7 @@
 #include "common/json_reader.h"
 #include "mcts/ladder.h"
 #include "mcts/rank.h"
+#include "sim/tracks_json.h"
 
 namespace ra::mcts {
 
@@ -42,7 +43,7 @@ nlohmann::json ToJson(const RankConfig& c) {
   // `threads` is left out on purpose: results do not depend on it.
   nlohmann::json j = {{"env", sim::ToJson(c.env)},
           {"mcts", ToJson(c.mcts)},
-          {"tracks", {{"seed", c.seed0}, {"count", c.tracks}}},
+          {"tracks", sim::TracksJson(c.seed0, c.tracks)},
           {"adaptive", c.adaptive},
           {"adaptive_round", c.adaptive_round},
           {"adaptive_verify", c.adaptive_verify},
@@ -63,11 +64,7 @@ Result<RankConfig> RankConfigFromJson(const nlohmann::json& j, const RankConfig&
     c.mcts = m;
   }
   if (r.Has("tracks")) {
-    JsonReader t(j.at("tracks"), "tracks");
-    Status s = t.Unsigned("seed", c.seed0);
-    if (s) s = t.Integer("count", c.tracks);
-    if (s) s = t.RejectUnknown();
-    RA_TRY(s);
+    RA_TRY(sim::ReadTracks(j.at("tracks"), c.seed0, c.tracks));
   }
   Status s = r.Bool("adaptive", c.adaptive);
   if (s) s = r.Integer("adaptive_round", c.adaptive_round);

@@ -6,12 +6,12 @@
 #include <memory>
 
 #include "baselines/mpc.h"
-#include "common/json_reader.h"
 #include "service/http/api_error.h"
 #include "service/jobs/job_kind.h"
 #include "service/jobs/work_caps.h"
 #include "service/jobs/reward_check.h"
 #include "sim/track.h"
+#include "sim/tracks_json.h"
 
 namespace ra::service {
 namespace {
@@ -41,11 +41,7 @@ Result<MpcJobConfig> ReadConfig(const nlohmann::json& j) {
     c.mpc = m;
   }
   if (j.contains("tracks")) {
-    JsonReader t(j["tracks"], "tracks");
-    Status s = t.Unsigned("seed", c.seed0);
-    if (s) s = t.Integer("count", c.tracks);
-    if (s) s = t.RejectUnknown();
-    RA_TRY(s);
+    RA_TRY(sim::ReadTracks(j["tracks"], c.seed0, c.tracks));
   }
   if (c.tracks < 1 || c.tracks > kMaxMpcTracks) {
     return FieldError("tracks.count", "must be in [1, " + std::to_string(kMaxMpcTracks) + "] for an mpc job");
@@ -68,7 +64,7 @@ class MpcKind final : public JobKind {
     RA_TRY(CheckEnvSense(c.env, "env", limits));
     return nlohmann::json{{"env", sim::ToJson(c.env)},
                           {"mpc", baselines::ToJson(c.mpc)},
-                          {"tracks", {{"seed", c.seed0}, {"count", c.tracks}}}};
+                          {"tracks", sim::TracksJson(c.seed0, c.tracks)}};
   }
 
   Result<JobOutput> Run(const JobContext& ctx) const override {

@@ -7,7 +7,6 @@
 
 #include <memory>
 
-#include "common/json_reader.h"
 #include "dqn/checkpoint.h"
 #include "dqn/dqn_config.h"
 #include "dqn/dqn_policy.h"
@@ -19,6 +18,7 @@
 #include "service/jobs/work_caps.h"
 #include "service/jobs/reward_check.h"
 #include "service/store/ids.h"
+#include "sim/tracks_json.h"
 
 namespace ra::service {
 namespace {
@@ -50,11 +50,7 @@ Result<TrainConfig> ReadConfig(const nlohmann::json& j) {
     c.dqn = base;
   }
   if (j.contains("tracks")) {
-    JsonReader t(j["tracks"], "tracks");
-    Status s = t.Unsigned("seed", c.seed0);
-    if (s) s = t.Integer("count", c.tracks);
-    if (s) s = t.RejectUnknown();
-    RA_TRY(s);
+    RA_TRY(sim::ReadTracks(j["tracks"], c.seed0, c.tracks));
   }
   if (c.tracks < 1) return FieldError("tracks.count", "must be at least 1");
   if (!dqn::IsEvaluationSeedRange(c.seed0, static_cast<std::uint64_t>(c.tracks))) {
@@ -64,7 +60,7 @@ Result<TrainConfig> ReadConfig(const nlohmann::json& j) {
 }
 
 nlohmann::json ToJson(const TrainConfig& c) {
-  return {{"env", sim::ToJson(c.env)}, {"dqn", dqn::ToJson(c.dqn)}, {"tracks", {{"seed", c.seed0}, {"count", c.tracks}}}};
+  return {{"env", sim::ToJson(c.env)}, {"dqn", dqn::ToJson(c.dqn)}, {"tracks", sim::TracksJson(c.seed0, c.tracks)}};
 }
 
 class TrainKind final : public JobKind {
