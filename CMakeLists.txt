@@ -43,11 +43,27 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(NLopt REQUIRED)
 find_package(ompl REQUIRED)
 
+# Layering (docs/architecture.md): a target sees its own folder and the folders of the
+# targets it links, nothing else. Includes are spelled from the top ("sim/track.h"), so
+# each folder gets an include root of its own in the build tree, include/<target>/<folder>
+# → the source folder; a target's root is PUBLIC and so reaches exactly the targets that
+# link it. A wrong-way include ("sim/" including "mcts/…") finds no file and fails to
+# compile; scripts/check-layering names the line.
+function(ra_include_root target)
+  file(RELATIVE_PATH folder ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  set(root ${PROJECT_BINARY_DIR}/include/${target})
+  get_filename_component(parent ${root}/${folder} DIRECTORY)
+  file(MAKE_DIRECTORY ${parent})
+  file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR} ${root}/${folder} SYMBOLIC)
+  set(RA_INCLUDE_ROOT ${root} PARENT_SCOPE)
+endfunction()
+
 # ra_add_library(name SOURCES... DEPS...) — one library target per folder.
 function(ra_add_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  ra_include_root(${name})
+  target_include_directories(${name} PUBLIC ${RA_INCLUDE_ROOT})
   target_compile_options(${name} PRIVATE ${RA_WARNINGS})
   target_link_libraries(${name} PUBLIC ${ARG_DEPS})
 endfunction()
@@ -59,16 +75,15 @@ function(ra_native_sources)
   endif()
 endfunction()
 
-foreach(dir common reward sim solvers mcts dqn baselines gate plots service cli)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+# Lowest layer first (docs/architecture.md).
+foreach(dir common reward sim solvers mcts dqn baselines gate plots experiments service cli)
+  add_subdirectory(${dir})
 endforeach()
 
 if(RA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-if(RA_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+if(RA_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -1,9 +1,12 @@
 find_package(benchmark REQUIRED)
+ra_include_root(bench)
+set(RA_BENCH_INCLUDE_ROOT ${RA_INCLUDE_ROOT})
 
 # ra_add_bench(name SOURCES... DEPS...)
 function(ra_add_bench name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
+  target_include_directories(${name} PRIVATE ${RA_BENCH_INCLUDE_ROOT})
   target_compile_options(${name} PRIVATE ${RA_WARNINGS})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
@@ -20,8 +23,6 @@ ra_add_bench(bench_dqn SOURCES bench_dqn.cc DEPS ra_dqn)
 
 # HTTP throughput with wrk (loopback only): `cmake --build build --target bench_http`,
 # or without CMake: bench/http_bench.sh [BINARY] [SECONDS] [THREADS] [CONNECTIONS].
-if(TARGET rewardaudit)
-  add_custom_target(bench_http
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/http_bench.sh $<TARGET_FILE:rewardaudit> 10 2 32
-    DEPENDS rewardaudit USES_TERMINAL)
-endif()
+add_custom_target(bench_http
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/http_bench.sh $<TARGET_FILE:rewardaudit> 10 2 32
+  DEPENDS rewardaudit USES_TERMINAL)

@@ -1,6 +1,4 @@
+# Includes the comparisons of engines with the reference policies (pure pursuit and hold
+# on the simulator, a trained DQN against the random policy): baselines sits above both.
 file(GLOB RA_TEST_BASELINES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
-set(RA_TEST_BASELINES_DEPS ra_baselines ra_solvers ra_sim ra_reward)
-if(TARGET ra_mcts)
-  list(APPEND RA_TEST_BASELINES_DEPS ra_mcts)
-endif()
-ra_add_test(baselines_test SOURCES ${RA_TEST_BASELINES} DEPS ${RA_TEST_BASELINES_DEPS})
+ra_add_test(baselines_test SOURCES ${RA_TEST_BASELINES} DEPS ra_baselines ra_dqn ra_mcts ra_solvers ra_sim ra_reward)

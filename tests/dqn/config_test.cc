@@ -60,25 +60,3 @@ TEST(DqnConfig, RejectsUnknownKeysBadTypesAndOutOfRange) {
 
 }  // namespace
 }  // namespace ra::dqn
-
-#include "experiments/ranking_agreement/kendall.h"
-
-namespace ra::experiments {
-namespace {
-
-TEST(Kendall, TauBOfOrdersAndTies) {
-  const std::vector<double> a = {1, 2, 3, 4, 5};
-  const std::vector<double> rev = {5, 4, 3, 2, 1};
-  const std::vector<double> one_swap = {2, 1, 3, 4, 5};
-  EXPECT_DOUBLE_EQ(Kendall(a, a).tau_b, 1.0);
-  EXPECT_DOUBLE_EQ(Kendall(a, rev).tau_b, -1.0);
-  EXPECT_DOUBLE_EQ(Kendall(a, one_swap).tau_b, 0.8);  // 9 concordant, 1 discordant of 10
-  // Ties: y = {1, 1, 2}: pairs (0,1) tied in y; C = 2, D = 0; τ_b = 2 / sqrt(3·2).
-  const std::vector<double> x3 = {1, 2, 3}, y3 = {1, 1, 2};
-  EXPECT_NEAR(Kendall(x3, y3).tau_b, 2.0 / std::sqrt(6.0), 1e-12);
-  const std::vector<double> flat = {7, 7, 7};
-  EXPECT_TRUE(std::isnan(Kendall(x3, flat).tau_b));
-}
-
-}  // namespace
-}  // namespace ra::experiments

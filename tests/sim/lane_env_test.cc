@@ -5,7 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include "baselines/reference_policies.h"
 #include "common/rng.h"
 #include "sim/angles.h"
 #include "sim/fast_atan2.h"
@@ -89,29 +88,6 @@ TEST(LaneEnv, TruncatesAtTrackEnd) {
   EXPECT_LE(env.state().s + 8 * c.lookahead, 100.0);
 }
 
-TEST(LaneEnv, SameSeedSameTrajectoryCloneBranchesIndependently) {
-  EnvConfig c;
-  LaneEnv a = LaneEnv::ForSeed(5, c), b = LaneEnv::ForSeed(5, c);
-  baselines::PurePursuitPolicy pp;
-  for (int i = 0; i < 200; ++i) {
-    const int action = pp.Act(a);
-    a.Step(action);
-    b.Step(action);
-    ASSERT_EQ(a.state().x, b.state().x);
-    ASSERT_EQ(a.state().y, b.state().y);
-  }
-  LaneEnv branch = a.Clone();
-  branch.Step(0);
-  branch.Step(0);
-  EXPECT_NE(branch.state().x, a.state().x);
-  const EnvState saved = a.state();
-  a.Step(2);
-  a.Restore(saved);
-  EXPECT_EQ(a.state().x, saved.x);
-  LaneEnv other = LaneEnv::ForSeed(6, c);
-  EXPECT_NE(other.Reset()[1], LaneEnv::ForSeed(5, c).Reset()[1]);
-}
-
 TEST(LaneEnv, SteeringIsClampedAndActionOrderIsPlusHoldMinus) {
   EnvConfig c;
   LaneEnv env(StraightTrack(2000), c);
@@ -125,43 +101,6 @@ TEST(LaneEnv, SteeringIsClampedAndActionOrderIsPlusHoldMinus) {
   LaneEnv env2(StraightTrack(2000), c);
   for (int i = 0; i < 8; ++i) env2.Step(0);
   EXPECT_NEAR(env2.state().delta, c.delta_max, 1e-12);
-}
-
-TEST(ReferencePolicies, PurePursuitKeepsTheLaneOnAtLeast95Of100Seeds) {
-  EnvConfig c;
-  int kept = 0;
-  baselines::PurePursuitPolicy pp;
-  for (std::uint64_t seed = 0; seed < 100; ++seed) {
-    LaneEnv env = LaneEnv::ForSeed(seed, c);
-    const EpisodeResult r = RunEpisode(env, pp);
-    if (!r.off_track && r.steps == c.max_steps) ++kept;
-  }
-  EXPECT_GE(kept, 95);
-}
-
-TEST(ReferencePolicies, HoldLeavesTheLaneOnCurvyTracks) {
-  EnvConfig c;
-  baselines::HoldPolicy hold;
-  double total = 0;
-  for (std::uint64_t seed = 0; seed < 20; ++seed) {
-    LaneEnv env = LaneEnv::ForSeed(seed, c);
-    total += RunEpisode(env, hold).steps;
-  }
-  EXPECT_LT(total / 20, 200);
-}
-
-TEST(Episode, TraceRecordsEveryStep) {
-  EnvConfig c;
-  c.max_steps = 50;
-  LaneEnv env = LaneEnv::ForSeed(2, c);
-  baselines::PurePursuitPolicy pp;
-  const EpisodeResult r = RunEpisode(env, pp, {.record_trace = true});
-  ASSERT_EQ(r.trace.size(), 50u);
-  EXPECT_EQ(r.trace.back().t, 50);
-  EXPECT_EQ(r.steps, 50);
-  const std::string csv = TraceToCsv(r.trace);
-  EXPECT_EQ(csv.rfind("t,x,y,s,d,psi,delta,action,reward\n", 0), 0u);
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 51);
 }
 
 TEST(FastAtan2, MatchesLibmEverywhere) {
