@@ -28,8 +28,6 @@ class Adam {
   void Step(std::span<float> params, std::span<const float> grad);
 
   std::int64_t steps() const { return t_; }
-  std::span<const float> first_moment() const { return m_; }
-  std::span<const float> second_moment() const { return v_; }
 
  private:
   AdamConfig config_;

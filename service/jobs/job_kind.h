@@ -1,6 +1,7 @@
 // One kind of job (rank, train, mpc, tune): how its request is validated and normalised,
 // and how it runs. Kinds live in <kind>_job.cc and are added to the registry by
-// RegisterBuiltinKinds (job_kinds.cc) when their engine is linked.
+// RegisterBuiltinKinds (job_kinds.cc); every engine is always linked, so every kind is
+// always there.
 #pragma once
 
 #include <cstdint>
@@ -92,7 +93,6 @@ inline nlohmann::json WithoutGenericKeys(const nlohmann::json& config) {
   j.erase("from_job");
   return j;
 }
-inline nlohmann::json WithoutRewards(const nlohmann::json& config) { return WithoutGenericKeys(config); }
 
 // rank (mcts), train (dqn), mpc and tune (baselines), gate (gate/).
 void RegisterBuiltinKinds(JobKindRegistry& registry);

@@ -157,15 +157,22 @@ TEST(Robustness, LargestValidSpecsCompile) {
   ASSERT_TRUE(r) << r.error().message;
   EXPECT_TRUE(std::isfinite(r->Evaluate(testing::SampleVars())));
   // Hundreds of lets all live at the end exceed the register frame: a clear limit error.
+  // 530 lets stay live until chunked sums (each under 256 nodes) use them, and the final
+  // expression uses every sum, so none is dead; the spec stays under kMaxSourceBytes.
   std::string wide;
-  for (int k = 0; k < 600; ++k) wide += "let b" + std::to_string(k) + " = d * " + std::to_string(k + 1) + ";\n";
-  std::string sum;
-  for (int k = 0; k < 600; k += 5) {
-    // Sums of lets in chunks keep each expression under 256 nodes.
-    sum += "let s" + std::to_string(k) + " = b" + std::to_string(k) + " + b" + std::to_string(k + 1) +
-           " + b" + std::to_string(k + 2) + " + b" + std::to_string(k + 3) + " + b" + std::to_string(k + 4) + ";\n";
+  for (int k = 0; k < 530; ++k) wide += "let b" + std::to_string(k) + " = d * " + std::to_string(k + 1) + ";\n";
+  std::string sum, total;
+  for (int k = 0; k < 530; k += 10) {
+    sum += "let s" + std::to_string(k) + " = b" + std::to_string(k);
+    for (int j = k + 1; j < k + 10; ++j) sum += " + b" + std::to_string(j);
+    sum += ";\n";
+    total += (total.empty() ? "s" : " + s") + std::to_string(k);
   }
-  (void)Compile(wide + sum + "s0");  // fits or errors, never crashes
+  ASSERT_LE(wide.size() + sum.size() + total.size(), kMaxSourceBytes);
+  auto too_wide = Compile(wide + sum + total);
+  ASSERT_FALSE(too_wide);
+  EXPECT_EQ(too_wide.error().code, "program_too_large");
+  EXPECT_EQ(too_wide.error().kind, ErrorKind::kLimit);
 }
 
 }  // namespace
