@@ -1,5 +1,6 @@
 // Syntax tree of a reward spec. Nodes live in one arena (Spec::nodes) and refer to each
-// other by index, so the tree is one allocation and trivially copyable.
+// other by index, so copying a Spec copies the tree with no pointers to fix up (nodes
+// still own their names and child lists: a copy is deep, not a memcpy).
 #pragma once
 
 #include <string>

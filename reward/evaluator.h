@@ -86,8 +86,8 @@ struct NoObserver {
 };
 
 // Runs `program` with vars[i] the value of variable i (kNumVars entries, bools 0/1).
-// The frame reserves kMaxFrameSlots * sizeof(S) bytes of stack (4 KiB for double, 36 KiB
-// for Dual<8>) but touches only frame_size slots. One frame size on purpose: splitting
+// The frame reserves kMaxFrameSlots * sizeof(S) bytes of stack (4 KiB for double, 144 KiB
+// for the MPC's solvers::Jet<7>: 36 doubles) but touches only frame_size slots. One frame size on purpose: splitting
 // into a small and a large frame measured 2x slower for Dual<N> (GCC 12 inlines worse).
 template <class S, class Observer = NoObserver>
 S Execute(const Program& program, const S* vars, Observer&& observer = {}) {
