@@ -2,10 +2,10 @@
 
 #include <spdlog/spdlog.h>
 
-#include "service/fault_kind.h"
-#include "service/handlers.h"
-#include "service/worker_pool.h"
-#include "service/worker_supervisor.h"
+#include "service/jobs/fault_kind.h"
+#include "service/routes.h"
+#include "service/jobs/worker_pool.h"
+#include "service/jobs/worker_supervisor.h"
 
 namespace ra::service {
 
@@ -21,17 +21,14 @@ Result<std::unique_ptr<Service>> Service::Create(ServiceConfig config) {
   // database is shared by design and its recovery touches only jobs with no live lease.
   // (Another URL scheme is refused by OpenStore below as bad_store_url.)
   if (s->config_.db_path.find("://") == std::string::npos) {
-    auto lock = ServerLock::Acquire(s->config_.db_path);
-    if (!lock) return std::unexpected(lock.error());
-    s->lock_ = std::move(*lock);
+    RA_ASSIGN_OR_RETURN(auto lock, ServerLock::Acquire(s->config_.db_path));
+    s->lock_ = std::move(lock);
   }
-  auto store = OpenStore(s->config_.db_path, 4);
-  if (!store) return std::unexpected(store.error());
-  s->store_ = std::move(*store);
+  RA_ASSIGN_OR_RETURN(auto store, OpenStore(s->config_.db_path, 4));
+  s->store_ = std::move(store);
   // Jobs left running by a crash: run them again (results are deterministic).
-  auto recovered = s->store_->RecoverAbandoned(s->config_.process.max_attempts);
-  if (!recovered) return std::unexpected(recovered.error());
-  if (*recovered > 0) spdlog::warn("event=recovered requeued={} reason=\"left running by a previous process\"", *recovered);
+  RA_ASSIGN_OR_RETURN(auto recovered, s->store_->RecoverAbandoned(s->config_.process.max_attempts));
+  if (recovered > 0) spdlog::warn("event=recovered requeued={} reason=\"left running by a previous process\"", recovered);
 
   RegisterBuiltinKinds(s->kinds_);
   for (const auto& k : s->config_.extra_kinds) s->kinds_.Add(k);
