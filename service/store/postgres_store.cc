@@ -172,10 +172,7 @@ class PostgresStore final : public Store {
                           {Int(after_seq), Int(std::int64_t{limit} + 1)}));
       RewardPage page;
       for (int i = 0; i < q->Count(); ++i) page.rewards.push_back(ReadReward(*q, i));
-      if (static_cast<int>(page.rewards.size()) > limit) {
-        page.rewards.pop_back();
-        page.next_after_seq = page.rewards.back().seq;
-      }
+      page.next_after_seq = TrimPage(page.rewards, limit);
       return page;
     });
   }
@@ -257,10 +254,7 @@ class PostgresStore final : public Store {
       RA_PG_TRY(q, c.Exec(sql, params));
       JobPage page;
       for (int i = 0; i < q->Count(); ++i) page.jobs.push_back(ReadJob(*q, i));
-      if (static_cast<int>(page.jobs.size()) > f.limit) {
-        page.jobs.pop_back();
-        page.next_before_seq = page.jobs.back().seq;
-      }
+      page.next_before_seq = TrimPage(page.jobs, f.limit);
       return page;
     });
   }

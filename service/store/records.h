@@ -107,6 +107,15 @@ struct JobFilter {
   std::int64_t before_seq = 0;  // 0: from the newest
 };
 
+// Pages are read with limit + 1 rows: an extra row says a next page exists, starting after
+// the last row kept. Drops the extra row and returns that cursor (0: no further page).
+template <class Row>
+std::int64_t TrimPage(std::vector<Row>& rows, int limit) {
+  if (static_cast<int>(rows.size()) <= limit) return 0;
+  rows.pop_back();
+  return rows.back().seq;
+}
+
 struct JobPage {
   std::vector<JobRecord> jobs;       // newest first
   std::int64_t next_before_seq = 0;  // 0: no further page

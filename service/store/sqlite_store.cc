@@ -170,10 +170,7 @@ class SqliteStore final : public Store {
       if (!*row) break;
       page.rewards.push_back(ReadReward(q));
     }
-    if (static_cast<int>(page.rewards.size()) > limit) {
-      page.rewards.pop_back();
-      page.next_after_seq = page.rewards.back().seq;
-    }
+    page.next_after_seq = TrimPage(page.rewards, limit);
     return page;
   }
 
@@ -284,10 +281,7 @@ class SqliteStore final : public Store {
       if (!*row) break;
       page.jobs.push_back(ReadJob(q));
     }
-    if (static_cast<int>(page.jobs.size()) > f.limit) {
-      page.jobs.pop_back();
-      page.next_before_seq = page.jobs.back().seq;
-    }
+    page.next_before_seq = TrimPage(page.jobs, f.limit);
     return page;
   }
 
