@@ -7,7 +7,9 @@
 #
 #   bench/scale_out.sh [BINARY] [JOBS] [CLAIMERS] [TASKS]
 #   defaults:           build/rewardaudit  4  64  20000
-# Set RA_PG_FSYNC=on for a durable cluster (the default here, unlike the tests).
+# Set RA_PG_FSYNC=on for a durable cluster (the default here, unlike the tests);
+# RA_BENCH_TRACKS tracks per job (10); RA_BENCH_TASK_SIZE episodes per task (5; 0 = each
+# job whole on one worker, the pre-task behaviour).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(dirname "$here")
@@ -15,6 +17,8 @@ ra=${1:-$root/build/rewardaudit}
 jobs=${2:-4}
 claimers=${3:-64}
 tasks=${4:-20000}
+tracks=${RA_BENCH_TRACKS:-10}
+task_size=${RA_BENCH_TASK_SIZE:-5}
 export RA_PG_FSYNC=${RA_PG_FSYNC:-on}
 . "$root/tests/e2e/free_port.sh"
 work=$(mktemp -d /tmp/ra-bench.XXXXXX)
@@ -50,13 +54,13 @@ run_batch() {
   local list=()
   for j in $(seq "$jobs"); do
     list+=("$(curl -sS "$api/v1/jobs" -H 'Content-Type: application/json' -d "{\"kind\": \"rank\",
-      \"rewards\": [$ids], \"tracks\": {\"seed\": $((j * 100)), \"count\": 10},
+      \"rewards\": [$ids], \"tracks\": {\"seed\": $((j * 100)), \"count\": $tracks},
       \"mcts\": {\"iterations\": 200, \"depth\": 25}, \"env\": {\"max_steps\": 300}, \"references\": false}" | json 'd["id"]')")
   done
   local start end workers=()
   start=$(date +%s.%N)
   for w in $(seq "$n"); do
-    "$ra" worker --db "$url" --worker-id "bench-$w" --job-threads 1 --log-level info >"$work/worker$n-$w.log" 2>&1 &
+    "$ra" worker --db "$url" --worker-id "bench-$w" --job-threads 1 --task-size "$task_size" --log-level info >"$work/worker$n-$w.log" 2>&1 &
     workers+=($!)
     pids+=($!)
   done
@@ -76,7 +80,7 @@ run_batch() {
   python3 -c "print(f'{$end - $start:.2f} {$cpu:.2f}')" > "$work/batch$n"
 }
 
-echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "jobs=$jobs tracks=$tracks task_size=$task_size; load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 run_batch 1
 run_batch 2
 read -r wall1 cpu1 < "$work/batch1"
@@ -91,3 +95,5 @@ PY
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
 "$psql_bin" -X -q "$admin" -c "CREATE DATABASE bench_claims" >/dev/null
 "$root/build/bench/bench_claims" --db "${base%/*}/bench_claims" --claimers "$claimers" --tasks "$tasks"
+"$psql_bin" -X -q "$admin" -c "CREATE DATABASE bench_claims_jobs" >/dev/null
+"$root/build/bench/bench_claims" --db "${base%/*}/bench_claims_jobs" --claimers "$claimers" --tasks "$tasks" --mode jobs

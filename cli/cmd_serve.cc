@@ -30,6 +30,7 @@ struct ServeArgs {
   int max_queue = 100;
   std::size_t max_body = 1 << 20;
   int job_threads = 0;
+  int task_size = 5;
   int http_threads = 64;
   double shutdown_grace = 5;
   std::string log_level = "info";
@@ -73,6 +74,7 @@ int RunServe(const ServeArgs& a) {
   config.isolation = a.isolation == "thread" ? service::Isolation::kThread : service::Isolation::kProcess;
   config.process = a.process;
   config.job_threads = a.job_threads;
+  config.task_size = a.task_size;
   config.token = a.token;
   if (config.token.empty()) {
     if (const char* env = std::getenv("RA_TOKEN")) config.token = env;
@@ -173,6 +175,10 @@ CommandRegistrar reg("serve", [](CLI::App& app, CliContext& ctx) {
       ->capture_default_str();
   sub->add_option("--job-threads", args->job_threads, "Threads per job (0 = all cores)")
       ->check(CLI::Range(0, 256))
+      ->capture_default_str();
+  sub->add_option("--task-size", args->task_size,
+                  "Episodes per task when worker processes split a rank job (0 = each job runs whole in one worker)")
+      ->check(CLI::Range(0, 10000))
       ->capture_default_str();
   sub->add_option("--http-threads", args->http_threads, "HTTP connection threads")
       ->check(CLI::Range(4, 1024))

@@ -46,6 +46,11 @@ CommandRegistrar reg("worker", [](CLI::App& app, CliContext& ctx) {
   sub->add_option("--job-threads", o->job_threads, "Threads per job (0 = all cores)")
       ->check(CLI::Range(0, 256))
       ->capture_default_str();
+  sub->add_option("--task-size", o->task_size,
+                  "Episodes per task when this worker splits a rank job it claimed (0 = run jobs whole; results are "
+                  "the same either way)")
+      ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
   sub->add_option("--progress-interval", o->progress_interval_s, "Least time between progress writes, s")
       ->check(CLI::Range(0.001, 60.0));
   sub->add_flag("--supervised", o->supervised, "Commands on stdin, status lines on --status-fd (set by serve)");

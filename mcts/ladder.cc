@@ -60,7 +60,8 @@ RankConfig LevelConfig(const RankConfig& base, double level) {
 }
 
 Result<RankReport> RankLadder(const std::vector<Candidate>& candidates, const RankConfig& config,
-                              const RunControl& control, const std::vector<sim::NamedPolicy>& references) {
+                              const RunControl& control, const std::vector<sim::NamedPolicy>& references,
+                              const EpisodeExecutor& executor) {
   const LadderConfig& ladder = *config.ladder;
   const int n_levels = static_cast<int>(ladder.levels.size());
   const std::vector<int> difficulty = ladder.DifficultyOrder();
@@ -88,7 +89,7 @@ Result<RankReport> RankLadder(const std::vector<Candidate>& candidates, const Ra
       control.Progress((pos + f) / n_levels);
     };
     RA_ASSIGN_OR_RETURN(auto report, Rank(subset, LevelConfig(config, ladder.levels[static_cast<std::size_t>(li)]), level_control,
-                       references));
+                       references, executor));
     wall += report.wall_s;
     cpu += report.candidate_cpu_s;
     sim_steps += report.sim_steps;

@@ -45,7 +45,8 @@ RankConfig LevelConfig(const RankConfig& base, double level);
 // Runs config.ladder (must be set; config validated by Rank). The returned report's
 // usual fields are the easiest level's ranking; `ladder` holds the rest.
 Result<RankReport> RankLadder(const std::vector<Candidate>& candidates, const RankConfig& config,
-                              const RunControl& control, const std::vector<sim::NamedPolicy>& references);
+                              const RunControl& control, const std::vector<sim::NamedPolicy>& references,
+                              const EpisodeExecutor& executor = {});
 
 // {"axis","levels","early_stop","candidates":[{"name","auc","auc_ci95","hardest_passed",
 //   "levels":[row...]}],"order":[names],"separated_from_next":[...],"episodes_run",...}

@@ -7,11 +7,10 @@
 #include <numeric>
 #include <set>
 
-#include "common/cpu_time.h"
 #include "common/parallel.h"
 #include "common/stats.h"
 #include "mcts/ladder.h"
-#include "mcts/mcts_policy.h"
+#include "mcts/episode_tasks.h"
 
 namespace ra::mcts {
 namespace {
@@ -41,8 +40,10 @@ struct Job {
 class Ranker {
  public:
   Ranker(const std::vector<Candidate>& candidates, const RankConfig& config,
-         const RunControl& control, const std::vector<sim::NamedPolicy>& references)
-      : candidates_(candidates), config_(config), control_(control), references_(references) {
+         const RunControl& control, const std::vector<sim::NamedPolicy>& references,
+         const EpisodeExecutor& executor)
+      : candidates_(candidates), config_(config), control_(control), references_(references),
+        executor_(executor) {
     const int refs = config.references ? static_cast<int>(references.size()) : 0;
     planned_ = (static_cast<int>(candidates.size()) + refs) * config.tracks;
     runs_.resize(candidates.size());
@@ -63,6 +64,14 @@ class Ranker {
 
  private:
   void RunJobs(const std::vector<Job>& jobs);
+  void RunJobsOnExecutor(const std::vector<Job>& jobs);
+  void Store(int candidate, int episode, EpisodeRecord rec);
+  // The executor's error (a task that could not run, a cancel), or a cancel seen here.
+  std::optional<Error> Stopped() const {
+    if (executor_error_) return executor_error_;
+    if (control_.Cancelled()) return Error{ErrorKind::kCancelled, "cancelled", "ranking cancelled", {}, ""};
+    return std::nullopt;
+  }
   void RunAdaptive();
   bool Settled(int k, double quantile) const;
   std::vector<int> Order() const;
@@ -76,6 +85,8 @@ class Ranker {
   const RankConfig& config_;
   const RunControl& control_;
   const std::vector<sim::NamedPolicy>& references_;
+  const EpisodeExecutor& executor_;
+  std::optional<Error> executor_error_;
   void MarkFailures();
   std::vector<CandidateRun> runs_;
   std::vector<std::atomic<int>> first_failure_;
@@ -83,35 +94,63 @@ class Ranker {
   std::atomic<int> finished_{0};
 };
 
+void Ranker::Store(int candidate, int episode, EpisodeRecord rec) {
+  std::atomic<int>& first_failure = first_failure_[static_cast<std::size_t>(candidate)];
+  CandidateRun& run = runs_[static_cast<std::size_t>(candidate)];
+  if (!rec.ran) return;
+  if (rec.failure) {
+    run.failures[static_cast<std::size_t>(episode)] = *rec.failure;
+    int seen = first_failure.load();
+    while (episode < seen && !first_failure.compare_exchange_weak(seen, episode)) {
+    }
+  }
+  run.episodes[static_cast<std::size_t>(episode)] = std::move(rec.result);
+  run.wall[static_cast<std::size_t>(episode)] = rec.wall_s;
+  run.cpu[static_cast<std::size_t>(episode)] = rec.cpu_s;
+}
+
 void Ranker::RunJobs(const std::vector<Job>& jobs) {
+  if (executor_) {
+    RunJobsOnExecutor(jobs);
+    return;
+  }
   ParallelFor(jobs.size(), config_.threads, [&](std::size_t j) {
     if (control_.Cancelled()) return;
     const Job job = jobs[j];
-    std::atomic<int>& first_failure = first_failure_[static_cast<std::size_t>(job.candidate)];
-    if (first_failure.load() < job.episode) {
+    if (first_failure_[static_cast<std::size_t>(job.candidate)].load() < job.episode) {
       Tick();
       return;
     }
-    const Candidate& cand = candidates_[static_cast<std::size_t>(job.candidate)];
-    const auto start = Clock::now();
-    const double cpu_start = ThreadCpuSeconds();
-    sim::LaneEnv env = sim::LaneEnv::ForSeed(config_.seed0 + static_cast<std::uint64_t>(job.episode),
-                                             config_.env, cand.reward);
-    MctsPolicy policy(config_.mcts, -1, control_.cancel);
-    sim::EpisodeResult r = sim::RunEpisode(env, policy);
-    r.sim_steps += policy.planning_steps();
-    CandidateRun& run = runs_[static_cast<std::size_t>(job.candidate)];
-    if (policy.failure()) {
-      run.failures[static_cast<std::size_t>(job.episode)] = *policy.failure();
-      int seen = first_failure.load();
-      while (job.episode < seen && !first_failure.compare_exchange_weak(seen, job.episode)) {
-      }
-    }
-    run.episodes[static_cast<std::size_t>(job.episode)] = std::move(r);
-    run.wall[static_cast<std::size_t>(job.episode)] = Seconds(start);
-    run.cpu[static_cast<std::size_t>(job.episode)] = ThreadCpuSeconds() - cpu_start;
+    Store(job.candidate, job.episode,
+          RunRankEpisode(candidates_[static_cast<std::size_t>(job.candidate)], config_, job.episode, control_));
     Tick();
   });
+}
+
+// The jobs as runs of consecutive episodes per candidate, handed to the executor.
+void Ranker::RunJobsOnExecutor(const std::vector<Job>& jobs) {
+  std::vector<EpisodeRange> ranges;
+  for (const Job& job : jobs) {
+    if (!ranges.empty() && ranges.back().candidate == job.candidate &&
+        ranges.back().first + ranges.back().count == job.episode) {
+      ++ranges.back().count;
+    } else {
+      ranges.push_back({job.candidate, job.episode, 1});
+    }
+  }
+  auto records = executor_(candidates_, config_, ranges, [this](int n) {
+    for (int i = 0; i < n; ++i) Tick();
+  });
+  if (!records) {
+    executor_error_ = records.error();
+    return;
+  }
+  for (std::size_t r = 0; r < ranges.size(); ++r) {
+    auto& recs = (*records)[r];
+    for (int i = 0; i < ranges[r].count && i < static_cast<int>(recs.size()); ++i) {
+      Store(ranges[r].candidate, ranges[r].first + i, std::move(recs[static_cast<std::size_t>(i)]));
+    }
+  }
 }
 
 // One per-episode field over the first n seeds (those both candidates of a pair ran, so
@@ -214,7 +253,7 @@ void Ranker::RunAdaptive() {
     }
     if (jobs.empty()) break;
     RunJobs(jobs);
-    if (control_.Cancelled()) return;
+    if (Stopped()) return;
     for (CandidateRun& r : runs_) {
       if (r.active) r.done = end;
     }
@@ -267,7 +306,7 @@ Result<RankReport> Ranker::Run() {
     for (CandidateRun& r : runs_) r.done = config_.tracks;
     MarkFailures();
   }
-  if (control_.Cancelled()) return MakeError(ErrorKind::kCancelled, "cancelled", "ranking cancelled");
+  if (auto stop = Stopped()) return std::unexpected(*stop);
   for (std::size_t c = 0; c < runs_.size(); ++c) {
     if (!runs_[c].failed) continue;
     const int e = first_failure_[c].load();
@@ -314,7 +353,7 @@ Result<RankReport> Ranker::Run() {
       for (int e = runs_[static_cast<std::size_t>(c)].done; e < config_.tracks; ++e) rest.push_back({c, e});
     }
     RunJobs(rest);
-    if (control_.Cancelled()) return MakeError(ErrorKind::kCancelled, "cancelled", "ranking cancelled");
+    if (auto stop = Stopped()) return std::unexpected(*stop);
     for (CandidateRun& r : runs_) r.done = config_.tracks;
     report.adaptive.verified = true;
     const std::vector<int> fixed = Order();
@@ -337,7 +376,7 @@ Result<RankReport> Ranker::Run() {
 
 Result<RankReport> Rank(const std::vector<Candidate>& candidates, const RankConfig& config,
                         const RunControl& control,
-                        const std::vector<sim::NamedPolicy>& references) {
+                        const std::vector<sim::NamedPolicy>& references, const EpisodeExecutor& executor) {
   RA_TRY(config.Validate());
   if (candidates.empty()) {
     return MakeError(ErrorKind::kInvalidArgument, "no_candidates", "at least one candidate is needed");
@@ -356,8 +395,8 @@ Result<RankReport> Rank(const std::vector<Candidate>& candidates, const RankConf
                        "candidate name '" + c.name + "' appears twice");
     }
   }
-  if (config.ladder) return RankLadder(candidates, config, control, references);
-  Ranker ranker(candidates, config, control, references);
+  if (config.ladder) return RankLadder(candidates, config, control, references, executor);
+  Ranker ranker(candidates, config, control, references, executor);
   return ranker.Run();
 }
 

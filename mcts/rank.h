@@ -16,6 +16,7 @@
 
 #include "common/error.h"
 #include "common/run_control.h"
+#include "mcts/episode_tasks.h"
 #include "mcts/ladder_config.h"
 #include "mcts/mcts_config.h"
 #include "mcts/uct_planner.h"
@@ -109,9 +110,13 @@ struct RankReport {
 // `references` (e.g. baselines::StandardReferences(): hold and pure pursuit) run on the
 // same tracks when config.references is set; they are injected because the policies
 // live above this module.
+// `executor` runs the candidates' episodes elsewhere (e.g. as tasks claimed by worker
+// processes); empty: on config.threads threads here. Either way the report is the same
+// apart from timings.
 Result<RankReport> Rank(const std::vector<Candidate>& candidates, const RankConfig& config,
                         const RunControl& control = {},
-                        const std::vector<sim::NamedPolicy>& references = {});
+                        const std::vector<sim::NamedPolicy>& references = {},
+                        const EpisodeExecutor& executor = {});
 
 // A ranked row: the PolicyStats fields with rank and the separation flags.
 nlohmann::json ToJson(const RankedRow& row, bool detail = false);

@@ -53,6 +53,7 @@ struct ServiceConfig {
   Isolation isolation = Isolation::kThread;  // `serve` uses kProcess
   WorkerProcessConfig process;             // worker processes (isolation kProcess)
   int job_threads = 0;                     // threads per job (0 = all cores)
+  int task_size = 5;                       // episodes per task of a rank job (worker processes); 0 = jobs whole
   std::string token;                       // bearer token for mutating routes; empty = open
   int max_queue = 100;                     // queued jobs beyond which submissions get 429
   int max_wait_s = 60;                     // cap of ?wait= on GET /v1/jobs/{id}

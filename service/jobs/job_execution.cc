@@ -1,6 +1,7 @@
 #include "service/jobs/job_execution.h"
 
 #include <chrono>
+#include <optional>
 #include <thread>
 
 #include <spdlog/spdlog.h>
@@ -29,8 +30,10 @@ Result<JobOutput> ExecuteJob(const JobRecord& job, const JobKindRegistry& kinds,
   control.cancel = &flags.cancel;
   control.on_progress = [&progress](double f) { progress.Report(f); };
   Result<JobOutput> output = MakeError(ErrorKind::kInternal, "not_run", "not run");
+  std::optional<StoreTaskRunner> tasks;
+  if (options.tasks.enabled) tasks.emplace(store, kinds, job.id, options.tasks, control);
   try {
-    output = kind->Run(JobContext{config, control, options.threads});
+    output = kind->Run(JobContext{config, control, options.threads, tasks ? &*tasks : nullptr});
   } catch (const std::exception& e) {
     output = MakeError(ErrorKind::kInternal, "engine_exception", std::string("the engine threw: ") + e.what());
   }

@@ -9,6 +9,7 @@
 #include "common/error.h"
 #include "service/jobs/job_events.h"
 #include "service/jobs/job_kind.h"
+#include "service/jobs/task_runner.h"
 #include "service/http/metrics.h"
 #include "service/store/store.h"
 
@@ -24,6 +25,7 @@ struct ExecutionOptions {
   double progress_interval_s = 0.25;  // least time between progress writes
   int threads = 0;                    // threads the engine may use (0 = all cores)
   std::int64_t max_artifact_bytes = 256ll << 20;  // a larger artifact fails the job
+  TaskOptions tasks;                  // enabled: kinds that can split their work into tasks do
 };
 
 // Runs `job` through its kind; what the engine throws becomes an error.

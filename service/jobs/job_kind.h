@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -33,10 +34,25 @@ struct JobOutput {
   std::int64_t sim_steps = 0;         // simulator steps spent (metrics)
 };
 
+// Where a job's work runs when it is split into tasks (task_runner.h): each spec becomes a
+// task that this or any other worker sharing the store claims and runs through the kind's
+// RunTask. Results come back in the specs' order, whatever order the tasks finished in.
+class TaskRunner {
+ public:
+  virtual ~TaskRunner() = default;
+  // `progress(finished)`: tasks of this batch finished so far. Fails with kCancelled, or
+  // with the error of a task that failed.
+  virtual Result<std::vector<nlohmann::json>> RunTasks(const std::vector<nlohmann::json>& specs,
+                                                       const std::function<void(int finished)>& progress) = 0;
+  // How many work items (a rank job: episodes) one task should hold.
+  virtual int ItemsPerTask() const = 0;
+};
+
 struct JobContext {
   const nlohmann::json& config;  // the normalised config (JobKind::Normalize's output)
   const RunControl& control;     // progress and cancellation
   int threads = 0;               // threads the engine may use (0 = all cores)
+  TaskRunner* tasks = nullptr;   // set: split the work into tasks there; null: run it all here
 };
 
 class JobKind {
@@ -56,6 +72,11 @@ class JobKind {
   virtual Result<nlohmann::json> Normalize(const nlohmann::json& request,
                                            const JobLimits& limits) const = 0;
   virtual Result<JobOutput> Run(const JobContext& context) const = 0;
+  // One task of a job whose Run handed `spec` to context.tasks (in any worker process);
+  // its result is what Run gets back for it. `context.config` is the job's config.
+  virtual Result<nlohmann::json> RunTask(const JobContext& /*context*/, const nlohmann::json& /*spec*/) const {
+    return MakeError(ErrorKind::kInternal, "no_tasks", "jobs of kind '" + std::string(Name()) + "' have no tasks");
+  }
 };
 
 class JobKindRegistry {

@@ -94,8 +94,9 @@ void WorkerPool::RunJob(const JobRecord& job) {
   const auto start = Clock::now();
   spdlog::info("event=job_start job={} kind={} attempt={}", job.id, job.kind, job.attempts);
   Result<JobOutput> output = ExecuteJob(job, kinds_, store_, events_,
+                                        // In-process slots run each job whole (no tasks).
                                         {config_.progress_interval_s, config_.job_threads,
-                                         config_.limits.max_artifact_bytes},
+                                         config_.limits.max_artifact_bytes, TaskOptions{}},
                                         *slot);
   if (output && slot->requeue.load()) slot->requeue.store(false);  // it finished after all: keep the result
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();

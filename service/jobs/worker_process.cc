@@ -18,6 +18,7 @@
 
 #include "service/jobs/fault_kind.h"
 #include "service/jobs/job_execution.h"
+#include "service/jobs/task_runner.h"
 #include "service/http/log_escape.h"
 #include "service/store/store.h"
 #include "service/jobs/worker_registration.h"
@@ -148,6 +149,18 @@ void Heartbeat(Store& store, const WorkerProcessOptions& o, const std::string& o
   }
 }
 
+TaskOptions SlotTaskOptions(const WorkerProcessOptions& o, const std::string& owner) {
+  TaskOptions t;
+  t.enabled = o.task_size > 0;
+  t.owner = owner;
+  t.lease_s = o.lease_s;
+  t.heartbeat_s = o.heartbeat_s;
+  t.max_attempts = o.max_attempts;
+  t.threads = o.job_threads;
+  t.items_per_task = o.task_size;
+  return t;
+}
+
 void RunOne(Store& store, const JobKindRegistry& kinds, JobEvents& events, const WorkerProcessOptions& o,
             WorkerState& state, std::size_t slot_index, const JobRecord& job) {
   auto flags = std::make_shared<ExecutionFlags>();
@@ -166,7 +179,8 @@ void RunOne(Store& store, const JobKindRegistry& kinds, JobEvents& events, const
   std::thread beat([&] { Heartbeat(store, o, owner, job.id, *flags, state, done); });
   const auto start = Clock::now();
   Result<JobOutput> output =
-      ExecuteJob(job, kinds, store, events, {o.progress_interval_s, o.job_threads, o.max_artifact_bytes}, *flags);
+      ExecuteJob(job, kinds, store, events,
+                 {o.progress_interval_s, o.job_threads, o.max_artifact_bytes, SlotTaskOptions(o, owner)}, *flags);
   if (output && flags->requeue.load()) flags->requeue.store(false);  // finished after all: keep it
   {
     std::lock_guard lock(state.mu);
@@ -206,6 +220,18 @@ void SlotLoop(Store& store, const JobKindRegistry& kinds, JobEvents& events, con
       std::lock_guard lock(state.mu);
       if (state.stop) break;
       state.wake = false;
+    }
+    // Tasks of running jobs first: they finish jobs already started.
+    if (o.task_size > 0) {
+      const int ran = PumpTasks(store, kinds, SlotTaskOptions(o, owner), "", [&state] {
+        std::lock_guard lock(state.mu);
+        return state.stop;
+      });
+      if (ran > 0) {
+        std::lock_guard lock(state.mu);
+        state.last_busy = Clock::now();
+        continue;
+      }
     }
     auto claimed = store.ClaimNextJob(LeaseRequest{owner, o.lease_s});
     if (claimed && claimed->has_value()) {

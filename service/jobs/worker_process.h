@@ -13,6 +13,10 @@
 // lapsed leases (so lost jobs are re-queued even with no server running), retries the
 // store while the database is down, and drains on SIGTERM: no new claims, running jobs
 // finish; a second SIGTERM puts them back in the queue and exits.
+//
+// Either way a rank job is split into tasks (task_runner.h): the slot that claimed the job
+// runs them with every other worker's idle slots, which claim tasks of running jobs before
+// they claim a new job.
 #pragma once
 
 #include <cstdint>
@@ -35,6 +39,7 @@ struct WorkerProcessOptions {
   int status_fd = -1;                 // where "claim"/"end" lines go (supervised)
   bool fault_injection = false;       // register the test-only "fault" kind
   std::int64_t max_artifact_bytes = 256ll << 20;  // a larger artifact fails the job
+  int task_size = 5;                  // episodes per task of a rank job; 0 = run jobs whole (task_runner.h)
 };
 
 // Runs until told to stop (stdin "stop", EOF, or SIGTERM/SIGINT when unsupervised);

@@ -118,6 +118,8 @@ struct WorkerSupervisor::Impl {
                                   std::to_string(w.memory_limit_mb), "--job-threads",
                                   std::to_string(config.job_threads), "--status-fd", "3", "--progress-interval",
                                   fmt::format("{}", config.progress_interval_s)};
+    a.push_back("--task-size");
+    a.push_back(std::to_string(config.task_size));
     a.push_back("--max-artifact-bytes");
     a.push_back(std::to_string(config.limits.max_artifact_bytes));
     if (w.fault_injection) a.push_back("--fault-injection");

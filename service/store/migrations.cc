@@ -8,7 +8,7 @@
 namespace ra::service {
 namespace {
 
-constexpr std::array<Migration, 5> kMigrations = {{
+constexpr std::array<Migration, 6> kMigrations = {{
     {1, "rewards, jobs, job_rewards, artifacts",
      R"sql(
 CREATE TABLE rewards (
@@ -109,6 +109,24 @@ CREATE TABLE workers (
   heartbeat_ms  INTEGER NOT NULL
 );
 CREATE INDEX workers_heartbeat ON workers (heartbeat_ms);
+)sql"},
+    {6, "tasks: a job's units of work, claimed by any worker",
+     R"sql(
+CREATE TABLE tasks (
+  seq               INTEGER PRIMARY KEY AUTOINCREMENT,
+  job_id            TEXT NOT NULL REFERENCES jobs(id),
+  key               TEXT NOT NULL,
+  spec              TEXT NOT NULL,
+  state             TEXT NOT NULL CHECK (state IN ('queued','running','done','failed')),
+  owner             TEXT,
+  lease_expires_ms  INTEGER,
+  attempts          INTEGER NOT NULL DEFAULT 0,
+  result            TEXT,
+  error             TEXT,
+  UNIQUE (job_id, key)
+);
+CREATE INDEX tasks_queue ON tasks (job_id, state, seq);
+CREATE INDEX tasks_lease ON tasks (state, lease_expires_ms);
 )sql"},
 }};
 

@@ -15,7 +15,7 @@ struct PgMigration {
 };
 
 // Descriptions come from migrations.cc, so both backends record the same history.
-constexpr std::array<PgMigration, 5> kPgMigrations = {{
+constexpr std::array<PgMigration, 6> kPgMigrations = {{
     {1, R"sql(
 CREATE TABLE rewards (
   seq         BIGINT GENERATED ALWAYS AS IDENTITY PRIMARY KEY,
@@ -112,6 +112,23 @@ CREATE TABLE workers (
 );
 CREATE INDEX workers_heartbeat ON workers (heartbeat_ms);
 )sql"},
+    {6, R"sql(
+CREATE TABLE tasks (
+  seq               BIGSERIAL PRIMARY KEY,
+  job_id            TEXT NOT NULL REFERENCES jobs(id),
+  key               TEXT NOT NULL,
+  spec              TEXT NOT NULL,
+  state             TEXT NOT NULL CHECK (state IN ('queued','running','done','failed')),
+  owner             TEXT,
+  lease_expires_ms  BIGINT,
+  attempts          INTEGER NOT NULL DEFAULT 0,
+  result            TEXT,
+  error             TEXT,
+  UNIQUE (job_id, key)
+);
+CREATE INDEX tasks_queue ON tasks (job_id, state, seq);
+CREATE INDEX tasks_lease ON tasks (state, lease_expires_ms);
+)sql"},
 }};
 
 // An arbitrary constant naming "rewardaudit schema migration" among advisory locks.
@@ -120,7 +137,7 @@ constexpr std::int64_t kMigrationLock = 0x7261'6d69'6772;
 }  // namespace
 
 Result<int> ApplyPostgresMigrations(pg::Connection& conn) {
-  static_assert(kPgMigrations.size() == 5);
+  static_assert(kPgMigrations.size() == 6);
   if (LatestSchemaVersion() != kPgMigrations.back().version) {
     return MakeError(ErrorKind::kInternal, "migrations_out_of_step",
                      "the PostgreSQL migrations do not reach the SQLite schema version");

@@ -20,6 +20,7 @@
 #include "service/store/migrations.h"
 #include "service/store/postgres_migrations.h"
 #include "service/store/postgres_tables.h"
+#include "service/store/postgres_tasks.h"
 #include "service/store/store.h"
 #include "service/store/time_util.h"
 
@@ -356,6 +357,7 @@ class PostgresStore final : public Store {
                             Text(a.content_type), Int(static_cast<std::int64_t>(a.data.size())), pg::Bytes(a.data),
                             Text(now)}));
       }
+      RA_PG_CHECK(c.Exec("DELETE FROM tasks WHERE job_id = $1", {Text(id)}));  // merged into the result now
       return tx.Commit();
     });
   }
@@ -460,6 +462,26 @@ class PostgresStore final : public Store {
   }
   Result<std::vector<WebhookRecord>> ListWebhooks(std::string_view job_id) override {
     return Run([&](Connection& c) { return pg::ListWebhooks(c, job_id); });
+  }
+
+  Status AddTasks(std::string_view job_id, const std::vector<NewTask>& tasks) override {
+    return Run([&](Connection& c) { return pg::AddTasks(c, job_id, tasks); });
+  }
+  Result<std::optional<TaskRecord>> ClaimTask(const TaskClaim& claim) override {
+    return Run([&](Connection& c) { return pg::ClaimTask(c, claim); });
+  }
+  Result<LeaseStatus> RenewTaskLease(std::string_view job_id, std::string_view key, std::string_view owner,
+                                     double lease_s) override {
+    return Run([&](Connection& c) { return pg::RenewTaskLease(c, job_id, key, owner, lease_s); });
+  }
+  Status FinishTask(std::string_view job_id, std::string_view key, bool ok, const std::string& text) override {
+    return Run([&](Connection& c) { return pg::FinishTask(c, job_id, key, ok, text); });
+  }
+  Result<TaskCounts> CountTasks(std::string_view job_id) override {
+    return Run([&](Connection& c) { return pg::CountTasks(c, job_id); });
+  }
+  Result<std::vector<TaskRecord>> ListTasks(std::string_view job_id) override {
+    return Run([&](Connection& c) { return pg::ListTasks(c, job_id); });
   }
 
   Status PutWorker(const WorkerRecord& worker) override {

@@ -146,6 +146,36 @@ struct WebhookRecord {
   std::string delivered_at;        // empty unless delivered
 };
 
+// A job's unit of work (a candidate's episodes on a chunk of tracks …), claimed by any
+// worker under a lease like a job; `key` names it within its job, so a job that runs
+// again (its coordinator died) finds the tasks already done.
+struct NewTask {
+  std::string key;
+  std::string spec_json;
+};
+
+struct TaskRecord {
+  std::string job_id;
+  std::string key;
+  std::string spec_json;
+  std::string state;        // queued | running | done | failed
+  std::string owner;        // lease holder while running
+  int attempts = 0;         // times claimed
+  std::string result_json;  // when done
+  std::string error_json;   // when failed
+};
+
+struct TaskClaim {
+  std::string job_id;      // empty: a task of any running job, oldest job first
+  std::string owner;       // lease owner (a worker slot)
+  double lease_s = 30;     // lease length, s
+  int max_attempts = 3;    // a task whose lease lapsed this often fails instead ("crashed N times")
+};
+
+struct TaskCounts {
+  int total = 0, queued = 0, running = 0, done = 0, failed = 0;
+};
+
 // A worker process as it last reported itself (heartbeat); /v1/workers lists the live ones.
 struct WorkerRecord {
   std::string id;            // stable worker id (--worker-id, default "<host>-<pid>")

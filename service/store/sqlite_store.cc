@@ -16,6 +16,7 @@
 #include "service/store/migrations.h"
 #include "service/store/store.h"
 #include "service/store/sqlite_webhooks.h"
+#include "service/store/sqlite_tasks.h"
 #include "service/store/sqlite_workers.h"
 #include "service/store/time_util.h"
 
@@ -419,6 +420,7 @@ class SqliteStore final : public Store {
       ins.Bind(6, static_cast<std::int64_t>(a.data.size())).BindBlob(7, a.data).Bind(8, now);
       RA_TRY(ins.Run());
     }
+    RA_TRY(sqlite::DeleteTasks(*c, id));  // merged into the result now
     RA_TRY(tx.Commit());
     return {};
   }
@@ -598,6 +600,24 @@ class SqliteStore final : public Store {
   }
   Result<std::vector<WebhookRecord>> ListWebhooks(std::string_view job_id) override {
     return sqlite::ListWebhooks(*pool_, job_id);
+  }
+
+  Status AddTasks(std::string_view job_id, const std::vector<NewTask>& tasks) override {
+    return sqlite::AddTasks(*pool_, job_id, tasks);
+  }
+  Result<std::optional<TaskRecord>> ClaimTask(const TaskClaim& claim) override {
+    return sqlite::ClaimTask(*pool_, claim);
+  }
+  Result<LeaseStatus> RenewTaskLease(std::string_view job_id, std::string_view key, std::string_view owner,
+                                     double lease_s) override {
+    return sqlite::RenewTaskLease(*pool_, job_id, key, owner, lease_s);
+  }
+  Status FinishTask(std::string_view job_id, std::string_view key, bool ok, const std::string& text) override {
+    return sqlite::FinishTask(*pool_, job_id, key, ok, text);
+  }
+  Result<TaskCounts> CountTasks(std::string_view job_id) override { return sqlite::CountTasks(*pool_, job_id); }
+  Result<std::vector<TaskRecord>> ListTasks(std::string_view job_id) override {
+    return sqlite::ListTasks(*pool_, job_id);
   }
 
   Status PutWorker(const WorkerRecord& worker) override { return sqlite::PutWorker(*pool_, worker); }

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Scale-out end to end (docs/scale-out.md): one throw-away PostgreSQL cluster, one server
 # that only serves (--workers 0), two `rewardaudit worker` processes. A rank job of the
-# five paper rewards is claimed by one worker, which is SIGKILLed mid-job; the database
-# is restarted while the other worker runs the job again; the job completes, and its
-# ranking equals the one `serve --db x.db` (SQLite) gives for the same config.
+# five paper rewards is claimed by one worker, which splits it into tasks that both
+# workers run; that worker is SIGKILLed mid-job; the database is restarted while the other
+# worker runs the job again (keeping the tasks already done); the job completes, both
+# workers ran its tasks, and its result equals, apart from timings, the one
+# `serve --db x.db --task-size 0` (SQLite, the job whole in one process) gives.
 # Exit 77 (skipped) only when no PostgreSQL server binaries are installed.
 set -euo pipefail
 src=${1:?source dir}
@@ -66,14 +68,18 @@ wait_final() {
   fail "job $2 never finished"
 }
 
-# The ranking without timings: name, rank and every statistic but wall/cpu seconds.
+# The whole result without timings (wall and CPU seconds, anywhere in it).
 ranking() {
   python3 -c '
 import json, sys
-d = json.load(sys.stdin)["result"]
 drop = ("wall_s", "cpu_s", "seconds", "episodes_per_s", "steps_per_s")
-rows = [{k: v for k, v in r.items() if not any(k.endswith(x) for x in drop)} for r in d["ranking"]]
-print(json.dumps(rows, sort_keys=True))'
+def strip(v):
+    if isinstance(v, dict):
+        return {k: strip(x) for k, x in v.items() if not any(k.endswith(s) for s in drop)}
+    if isinstance(v, list):
+        return [strip(x) for x in v]
+    return v
+print(json.dumps(strip(json.load(sys.stdin)["result"]), sort_keys=True))'
 }
 
 start_server "$URL" server --workers 0
@@ -124,16 +130,22 @@ python3 -c "import sys; sys.exit(0 if $lag < 3 else 1)" || fail "the long poll a
 [ "$(echo "$final" | json 'd["crashes"]')" = 1 ] || fail "crashes != 1"
 [ "$(curl -sS "$API/v1/workers" | json 'd["count"]')" = 1 ] || fail "the killed worker is still listed"
 pg_ranking=$(echo "$final" | ranking)
+# Both workers ran tasks of this job (the victim before it died).
+for w in a b; do
+  n=$(grep -c "event=task_end job=$JOB " "$work/worker-$w.log" || true)
+  [ "${n:-0}" -gt 0 ] || fail "worker $w ran no task of the job"
+  echo "worker $w ran $n tasks"
+done
 
-# The same config on the SQLite default.
-start_server "$work/x.db" sqlite
+# The same config on the SQLite default, the job whole in one worker process.
+start_server "$work/x.db" sqlite --task-size 0
 SQ=$api
 SJOB=$(submit "$SQ")
 sq_ranking=$(wait_final "$SQ" "$SJOB" | ranking)
-[ "$pg_ranking" = "$sq_ranking" ] || fail "rankings differ:
+[ "$pg_ranking" = "$sq_ranking" ] || fail "results differ:
 postgresql: $pg_ranking
 sqlite:     $sq_ranking"
-echo "rankings equal: $(echo "$pg_ranking" | python3 -c 'import json,sys; print([r["name"] for r in json.load(sys.stdin)])')"
+echo "results equal apart from timings: $(echo "$pg_ranking" | python3 -c 'import json,sys; print([r["name"] for r in json.load(sys.stdin)["ranking"]])')"
 
 # Graceful drain: SIGTERM, the idle worker leaves the list and exits 0.
 survivor=$(curl -sS "$API/v1/workers" | json 'd["workers"][0]["pid"]')

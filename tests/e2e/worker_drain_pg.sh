@@ -44,7 +44,10 @@ workers() { curl -sS "$API/v1/workers" | json "$1"; }
 
 J1=$(submit 1)
 J2=$(submit 2)
-"$ra" worker --db "$URL" --worker-id drain-a --concurrency 2 --job-threads 1 --heartbeat 0.2 >"$work/a.log" 2>&1 &
+# --task-size 0: each slot runs a job whole. (Split into tasks, the second slot would help
+# with the first job's tasks before it claims the second job, and the drain would leave
+# the second job queued — right for a drain, but not what this case checks.)
+"$ra" worker --db "$URL" --worker-id drain-a --concurrency 2 --job-threads 1 --task-size 0 --heartbeat 0.2 >"$work/a.log" 2>&1 &
 A=$!
 pids+=($A)
 for _ in $(seq 100); do [ "$(workers 'd["running"]')" = 2 ] && break; sleep 0.1; done

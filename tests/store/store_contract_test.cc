@@ -368,6 +368,123 @@ TEST_P(StoreContract, WorkersAreListedWhileTheirHeartbeatIsFresh) {
   EXPECT_EQ(store_->ListWorkers(10)->size(), 1u);
 }
 
+std::vector<NewTask> Tasks(int n) {
+  std::vector<NewTask> out;
+  for (int i = 0; i < n; ++i) out.push_back({"k" + std::to_string(i), R"({"i":)" + std::to_string(i) + "}"});
+  return out;
+}
+
+TEST_P(StoreContract, TasksAreAddedOnceClaimedInOrderOnlyWhileTheirJobRunsAndFinishedOnce) {
+  auto job = store_->InsertJob(Job(), 10);
+  ASSERT_TRUE(job);
+  ASSERT_TRUE(store_->AddTasks(job->id, Tasks(3)));
+  // Queued job: its tasks wait (its coordinator is not running yet).
+  EXPECT_FALSE(store_->ClaimTask({"", "w1", 30, 3})->has_value());
+  ASSERT_TRUE(store_->ClaimNextJob(LeaseRequest{"coord", 30})->has_value());
+  // Adding the same keys again (a re-run coordinator) keeps what is there.
+  ASSERT_TRUE(store_->AddTasks(job->id, Tasks(4)));
+  EXPECT_EQ(store_->CountTasks(job->id)->total, 4);
+  auto t0 = store_->ClaimTask({"", "w1", 30, 3});
+  ASSERT_TRUE(t0 && t0->has_value());
+  EXPECT_EQ((*t0)->key, "k0");
+  EXPECT_EQ((*t0)->spec_json, R"({"i":0})");
+  EXPECT_EQ((*t0)->state, "running");
+  EXPECT_EQ((*t0)->attempts, 1);
+  auto t1 = store_->ClaimTask({job->id, "w2", 30, 3});
+  ASSERT_TRUE(t1 && t1->has_value());
+  EXPECT_EQ((*t1)->key, "k1");
+  EXPECT_TRUE(store_->RenewTaskLease(job->id, "k0", "w1", 30)->held);
+  EXPECT_FALSE(store_->RenewTaskLease(job->id, "k0", "w2", 30)->held);
+  ASSERT_TRUE(store_->FinishTask(job->id, "k0", true, R"({"r":0})"));
+  ASSERT_TRUE(store_->FinishTask(job->id, "k0", true, R"({"r":"again"})"));  // the first outcome stays
+  EXPECT_FALSE(store_->RenewTaskLease(job->id, "k0", "w1", 30)->held);     // done: nothing to renew
+  ASSERT_TRUE(store_->FinishTask(job->id, "k1", false, R"({"code":"x","message":"y"})"));
+  const TaskCounts c = *store_->CountTasks(job->id);
+  EXPECT_EQ(c.total, 4);
+  EXPECT_EQ(c.done, 1);
+  EXPECT_EQ(c.failed, 1);
+  EXPECT_EQ(c.queued, 2);
+  auto all = store_->ListTasks(job->id);
+  ASSERT_TRUE(all);
+  ASSERT_EQ(all->size(), 4u);
+  EXPECT_EQ((*all)[0].key, "k0");
+  EXPECT_EQ((*all)[0].result_json, R"({"r":0})");
+  EXPECT_EQ((*all)[1].state, "failed");
+  EXPECT_EQ((*all)[1].error_json, R"({"code":"x","message":"y"})");
+  EXPECT_EQ((*all)[3].key, "k3");
+  // A cancel request stops the claims, and the running task's holder learns it.
+  auto t2 = store_->ClaimTask({"", "w1", 30, 3});
+  ASSERT_TRUE(t2 && t2->has_value());
+  EXPECT_FALSE(store_->RenewTaskLease(job->id, (*t2)->key, "w1", 30)->cancel_requested);
+  EXPECT_EQ(*store_->CancelJob(job->id), CancelOutcome::kRequested);
+  EXPECT_TRUE(store_->RenewTaskLease(job->id, (*t2)->key, "w1", 30)->cancel_requested);
+  EXPECT_FALSE(store_->ClaimTask({"", "w1", 30, 3})->has_value());
+  // Finishing the job removes its tasks.
+  ASSERT_TRUE(store_->FinishJob(job->id, JobOutcome{JobState::kCancelled, "", R"({"code":"cancelled"})", {}, ""}));
+  EXPECT_EQ(store_->CountTasks(job->id)->total, 0);
+}
+
+TEST_P(StoreContract, EightConcurrentClaimersNeverShareATask) {
+  constexpr int kTasks = 240, kClaimers = 8;
+  auto a = store_->InsertJob(Job(), 10);
+  auto b = store_->InsertJob(Job(), 10);
+  ASSERT_TRUE(a && b);
+  ASSERT_TRUE(store_->ClaimNextJob(LeaseRequest{"ca", 30})->has_value());
+  ASSERT_TRUE(store_->ClaimNextJob(LeaseRequest{"cb", 30})->has_value());
+  ASSERT_TRUE(store_->AddTasks(a->id, Tasks(kTasks / 2)));
+  ASSERT_TRUE(store_->AddTasks(b->id, Tasks(kTasks / 2)));
+  std::vector<std::unique_ptr<Store>> claimers;
+  for (int t = 0; t < kClaimers; ++t) claimers.push_back(Open(1));
+  std::mutex mu;
+  std::vector<std::string> claimed;
+  std::atomic<int> errors{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kClaimers; ++t) {
+    threads.emplace_back([&, t] {
+      Store& s = *claimers[static_cast<std::size_t>(t)];
+      for (;;) {
+        auto c = s.ClaimTask({"", "w" + std::to_string(t), 30, 3});
+        if (!c) {
+          ++errors;
+          continue;  // SQLite: a busy writer past the timeout
+        }
+        if (!c->has_value()) return;
+        EXPECT_TRUE(s.FinishTask((*c)->job_id, (*c)->key, true, "{}"));
+        std::lock_guard lock(mu);
+        claimed.push_back((*c)->job_id + "/" + (*c)->key);
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(errors.load(), 0);
+  EXPECT_EQ(claimed.size(), static_cast<std::size_t>(kTasks));
+  EXPECT_EQ(std::set<std::string>(claimed.begin(), claimed.end()).size(), claimed.size());
+  EXPECT_EQ(store_->CountTasks(a->id)->done, kTasks / 2);
+  EXPECT_EQ(store_->CountTasks(b->id)->done, kTasks / 2);
+}
+
+TEST_P(StoreContract, ALapsedTaskLeaseIsClaimedAgainUntilItsAttemptsRunOut) {
+  auto job = store_->InsertJob(Job(), 10);
+  ASSERT_TRUE(job);
+  ASSERT_TRUE(store_->ClaimNextJob(LeaseRequest{"coord", 30})->has_value());
+  ASSERT_TRUE(store_->AddTasks(job->id, Tasks(1)));
+  ASSERT_TRUE(store_->ClaimTask({"", "w1", 0.2, 2})->has_value());
+  EXPECT_FALSE(store_->ClaimTask({"", "w2", 0.2, 2})->has_value());  // held
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  auto again = store_->ClaimTask({"", "w2", 0.2, 2});  // w1 is gone
+  ASSERT_TRUE(again && again->has_value());
+  EXPECT_EQ((*again)->owner, "w2");
+  EXPECT_EQ((*again)->attempts, 2);
+  EXPECT_FALSE(store_->RenewTaskLease(job->id, "k0", "w1", 30)->held);
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  EXPECT_FALSE(store_->ClaimTask({"", "w3", 0.2, 2})->has_value());  // lost twice: failed
+  const TaskCounts c = *store_->CountTasks(job->id);
+  EXPECT_EQ(c.failed, 1);
+  auto all = store_->ListTasks(job->id);
+  ASSERT_TRUE(all && all->size() == 1);
+  EXPECT_NE((*all)[0].error_json.find("task_crashed"), std::string::npos) << (*all)[0].error_json;
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, StoreContract, ::testing::Values("sqlite", "postgresql"),
                          [](const auto& info) { return info.param; });
 

@@ -5,6 +5,7 @@
 #include <thread>
 #include <vector>
 
+#include "service/store/migrations.h"
 #include "service/store/store.h"
 #include "tests/service/test_util.h"
 #include "tests/store/pg_test_db.h"
@@ -54,7 +55,7 @@ TEST(PostgresStore, ConcurrentOpenersMigrateAFreshDatabaseOnce) {
   for (int i = 0; i < 6; ++i) {
     threads.emplace_back([&] {
       auto s = OpenStore(*db, 1);
-      if (s && (*s)->SchemaVersion() == 5) ++ok;
+      if (s && (*s)->SchemaVersion() == LatestSchemaVersion()) ++ok;
     });
   }
   for (auto& t : threads) t.join();
