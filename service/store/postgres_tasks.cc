@@ -89,15 +89,7 @@ Result<TaskCounts> CountTasks(Connection& c, std::string_view job_id) {
   auto r = c.Exec("SELECT state, COUNT(*) FROM tasks WHERE job_id = $1 GROUP BY state", {Text(job_id)});
   if (!r) return std::unexpected(r.error());
   TaskCounts out;
-  for (int i = 0; i < r->Count(); ++i) {
-    const std::string state = r->Text(i, 0);
-    const int n = static_cast<int>(r->Int(i, 1));
-    out.total += n;
-    if (state == "queued") out.queued = n;
-    if (state == "running") out.running = n;
-    if (state == "done") out.done = n;
-    if (state == "failed") out.failed = n;
-  }
+  for (int i = 0; i < r->Count(); ++i) out.Add(r->Text(i, 0), static_cast<int>(r->Int(i, 1)));
   return out;
 }
 

@@ -174,6 +174,15 @@ struct TaskClaim {
 
 struct TaskCounts {
   int total = 0, queued = 0, running = 0, done = 0, failed = 0;
+
+  // Adds `n` tasks in `state` (a row of SELECT state, COUNT(*) … GROUP BY state).
+  void Add(std::string_view state, int n) {
+    total += n;
+    if (state == "queued") queued += n;
+    if (state == "running") running += n;
+    if (state == "done") done += n;
+    if (state == "failed") failed += n;
+  }
 };
 
 // A worker process as it last reported itself (heartbeat); /v1/workers lists the live ones.

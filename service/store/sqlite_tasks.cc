@@ -119,13 +119,7 @@ Result<TaskCounts> CountTasks(ConnectionPool& pool, std::string_view job_id) {
     auto row = (*q)->Step();
     if (!row) return std::unexpected(row.error());
     if (!*row) break;
-    const std::string state = (*q)->Text(0);
-    const int n = static_cast<int>((*q)->Int(1));
-    out.total += n;
-    if (state == "queued") out.queued = n;
-    if (state == "running") out.running = n;
-    if (state == "done") out.done = n;
-    if (state == "failed") out.failed = n;
+    out.Add((*q)->Text(0), static_cast<int>((*q)->Int(1)));
   }
   return out;
 }
