@@ -16,6 +16,12 @@ ra_add_bench(bench_sim SOURCES bench_sim.cc DEPS ra_sim ra_baselines)
 
 # Reward DSL: evaluations/s of paper reward 3 in double, Dual<N>, Eigen AutoDiff, Interval.
 ra_add_bench(bench_reward SOURCES bench_reward.cc DEPS ra_reward)
+# Eigen's AutoDiffScalar adapter lives with its tests (tests/reward/eigen_autodiff.h): an
+# include root of its own that holds only that folder.
+set(RA_BENCH_TESTS_ROOT ${PROJECT_BINARY_DIR}/include/bench_reward_tests)
+file(MAKE_DIRECTORY ${RA_BENCH_TESTS_ROOT}/tests)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/tests/reward ${RA_BENCH_TESTS_ROOT}/tests/reward SYMBOLIC)
+target_include_directories(bench_reward PRIVATE ${RA_BENCH_TESTS_ROOT})
 target_compile_definitions(bench_reward PRIVATE RA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ra_add_bench(bench_mcts SOURCES bench_mcts.cc DEPS ra_mcts ra_reward)
 ra_add_bench(bench_mpc SOURCES bench_mpc.cc DEPS ra_baselines ra_solvers ra_sim)

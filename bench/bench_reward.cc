@@ -13,7 +13,7 @@
 #include "common/rng.h"
 #include "reward/compiled_reward.h"
 #include "reward/audit.h"
-#include "reward/eigen_autodiff.h"
+#include "tests/reward/eigen_autodiff.h"
 
 namespace {
 

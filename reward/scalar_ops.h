@@ -1,6 +1,7 @@
 // The per-scalar operations the one templated evaluator (evaluator.h) calls: Ops<S> for
 // S = double (simulation), Dual<N> (MPC gradients) and Interval (static audit). Another
-// scalar type plugs in by specialising Ops (see eigen_autodiff.h).
+// scalar type plugs in by specialising Ops (tests/reward/eigen_autodiff.h does it for
+// Eigen's AutoDiffScalar).
 //
 // Semantics shared by all scalars (and therefore by constant folding):
 //  - bools are numbers 0/1; a condition is true when nonzero;

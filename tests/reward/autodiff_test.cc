@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "common/rng.h"
-#include "reward/eigen_autodiff.h"
+#include "tests/reward/eigen_autodiff.h"
 #include "tests/reward/test_util.h"
 
 namespace ra::reward {

@@ -1,5 +1,7 @@
 // Ops<S> for Eigen's AutoDiffScalar with a fixed-size derivative vector, so the evaluator
-// also runs on it. Kept as the measured alternative to Dual<N> (bench/bench_reward.cc):
+// also runs on it. Production code uses Dual<N>; this lives with the tests that check it
+// against finite differences (autodiff_test.cc) and is the measured alternative to Dual<N>
+// in bench/bench_reward.cc:
 // Eigen has no atan, and its atan2 returns a dynamically sized (heap) derivative, so both
 // are written here with fixed-size results, as are pow with an active exponent, hypot
 // and sign.
