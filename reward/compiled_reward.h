@@ -59,9 +59,6 @@ class CompiledReward final : public RewardFn {
   S EvaluateInLane(const std::array<S, kNumVars>& vars) const {
     return Execute<S>(in_lane_, vars.data());
   }
-  double EvaluateInLane(const StepVars& vars) const {
-    return Execute<double>(in_lane_, vars.values.data());
-  }
   VarMask InLaneVariables() const { return in_lane_.used; }
 
   const std::vector<ParamInfo>& Params() const { return params_; }
@@ -70,8 +67,6 @@ class CompiledReward final : public RewardFn {
   double SmoothEpsilon() const { return in_lane_.smooth_eps; }
   const std::string& Source() const { return source_; }
 
-  const Program& ExactProgram() const { return exact_; }
-  const Program& InLaneProgram() const { return in_lane_; }
   // The checked syntax tree (for the audit and tools that re-lower with other options).
   const CheckedSpec& Checked() const { return *checked_; }
 

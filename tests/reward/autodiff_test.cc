@@ -93,7 +93,7 @@ TEST(AutoDiff, DualMatchesCentralDifferencesForEveryFunction) {
         stats);
     // The smoothed in-lane program is differentiated just as exactly.
     CheckGradient(
-        src + " [in lane]", [&](const StepVars& s) { return r.EvaluateInLane(s); },
+        src + " [in lane]", [&](const StepVars& s) { return r.EvaluateInLane(s.values); },
         [&](const StepVars& s) {
           const Dual<3> out = r.EvaluateInLane(SeedDuals<3>(s, kActive));
           return std::array<double, 3>{out.d[0], out.d[1], out.d[2]};

@@ -133,7 +133,7 @@ TEST(Language, InLaneProgramFixesFlagsAndSmoothsWithinEpsilon) {
     StepVars exact_in = s;
     exact_in[Var::kOffTrack] = 0;
     const double exact = r.Evaluate(exact_in);
-    const double smooth = r.EvaluateInLane(s);
+    const double smooth = r.EvaluateInLane(s.values);
     // abs, max, min, clamp differ by <= eps each (clamp twice); sign by up to 1 near 0.
     const double sign_gap = std::abs(s[Var::kPsi]) > 0.1 ? 1e-4 : 1.0;
     EXPECT_NEAR(smooth, exact, 5 * eps + sign_gap);
@@ -142,7 +142,7 @@ TEST(Language, InLaneProgramFixesFlagsAndSmoothsWithinEpsilon) {
   ASSERT_TRUE(tight);
   StepVars z = SampleVars();
   z[Var::kD] = 0;
-  EXPECT_NEAR(tight->EvaluateInLane(z), 1e-6, 1e-12);
+  EXPECT_NEAR(tight->EvaluateInLane(z.values), 1e-6, 1e-12);
   EXPECT_FALSE(Compile("d", {}, CompileOptions{0.0}).has_value());
 }
 

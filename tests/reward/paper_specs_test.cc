@@ -91,7 +91,7 @@ TEST(PaperSpecs, UsedVariablesAreExactlyTheOnesRead) {
   const auto r4 = MustCompile(ReadSpecFile("paper_r4.rwd"));
   EXPECT_EQ(r4.UsedVariables(), VarBit(Var::kOffTrack));
   EXPECT_EQ(r4.InLaneVariables(), 0u);
-  EXPECT_EQ(r4.EvaluateInLane(SampleVars()), 1.0);
+  EXPECT_EQ(r4.EvaluateInLane(SampleVars().values), 1.0);
 }
 
 }  // namespace

@@ -96,7 +96,7 @@ void Exercise(const std::string& src, Rng& rng, int& ok, int& failed) {
   s[Var::kD] = rng.Uniform(-2, 2);
   s[Var::kOffTrack] = static_cast<double>(rng.Below(2));
   (void)r->Evaluate(s);
-  (void)r->EvaluateInLane(s);
+  (void)r->EvaluateInLane(s.values);
   (void)r->EvaluateAs(SeedDuals<2>(s, {Var::kD, Var::kPsi}));
   (void)r->EvaluateAs(StateBox(AuditBox{}, 0));
   if (rng.Below(16) == 0) (void)Audit(*r);
