@@ -1,4 +1,4 @@
-#include "cli/experiment_agents.h"
+#include "experiments/ranking_agreement/agents.h"
 
 #include <atomic>
 #include <chrono>
@@ -7,7 +7,7 @@
 #include "common/parallel.h"
 #include "dqn/dqn_policy.h"
 
-namespace ra::cli {
+namespace ra::experiments {
 
 Result<DqnVariant> VariantByName(const std::string& name, const dqn::DqnConfig& base) {
   DqnVariant v{name, "", base};
@@ -28,7 +28,7 @@ Result<DqnVariant> VariantByName(const std::string& name, const dqn::DqnConfig& 
   return v;
 }
 
-Result<VariantAgents> TrainVariant(const DqnVariant& variant, const std::vector<LoadedSpec>& specs,
+Result<VariantAgents> TrainVariant(const DqnVariant& variant, const std::vector<StudyReward>& specs,
                                    int seeds, int threads,
                                    const std::function<void(double)>& on_progress) {
   const auto start = std::chrono::steady_clock::now();
@@ -58,7 +58,7 @@ Result<VariantAgents> TrainVariant(const DqnVariant& variant, const std::vector<
 }
 
 Result<std::vector<DqnRow>> EvaluateVariant(const VariantAgents& agents,
-                                            const std::vector<LoadedSpec>& specs,
+                                            const std::vector<StudyReward>& specs,
                                             const sim::EvaluationPlan& plan) {
   const auto n_seeds = static_cast<std::size_t>(agents.seeds);
   std::vector<DqnRow> rows(specs.size());
@@ -86,4 +86,4 @@ Result<std::vector<DqnRow>> EvaluateVariant(const VariantAgents& agents,
   return rows;
 }
 
-}  // namespace ra::cli
+}  // namespace ra::experiments

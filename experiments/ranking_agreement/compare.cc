@@ -1,8 +1,8 @@
-#include "cli/experiment_compare.h"
+#include "experiments/ranking_agreement/compare.h"
 
 #include <algorithm>
 
-namespace ra::cli {
+namespace ra::experiments {
 
 Order OrderBy(const std::vector<std::string>& names, const std::vector<double>& steps,
               const std::vector<double>& abs_d) {
@@ -26,7 +26,7 @@ Comparison Compare(const std::vector<std::string>& names, const SideScores& firs
   Comparison c;
   c.first = OrderBy(names, first.mean_steps, first.mean_abs_d);
   c.second = OrderBy(names, second.mean_steps, second.mean_abs_d);
-  c.steps = experiments::Kendall(first.mean_steps, second.mean_steps);
+  c.steps = Kendall(first.mean_steps, second.mean_steps);
   // Negated ranks and offsets: larger is better on every axis τ compares.
   std::vector<double> r1, r2, d1, d2;
   for (std::size_t i = 0; i < names.size(); ++i) {
@@ -35,9 +35,9 @@ Comparison Compare(const std::vector<std::string>& names, const SideScores& firs
     d1.push_back(-first.mean_abs_d[i]);
     d2.push_back(-second.mean_abs_d[i]);
   }
-  c.orders = experiments::Kendall(r1, r2);
-  c.abs_d = experiments::Kendall(d1, d2);
+  c.orders = Kendall(r1, r2);
+  c.abs_d = Kendall(d1, d2);
   return c;
 }
 
-}  // namespace ra::cli
+}  // namespace ra::experiments

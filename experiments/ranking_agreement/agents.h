@@ -8,14 +8,14 @@
 #include <string>
 #include <vector>
 
-#include "cli/spec_files.h"
 #include "common/error.h"
 #include "common/stats.h"
 #include "dqn/dqn_config.h"
 #include "dqn/trainer.h"
+#include "experiments/ranking_agreement/study.h"
 #include "sim/evaluation.h"
 
-namespace ra::cli {
+namespace ra::experiments {
 
 // A DQN configuration the experiment trains every reward with.
 struct DqnVariant {
@@ -38,7 +38,7 @@ struct VariantAgents {
 
 // Trains rewards × seeds agents, single-threaded runs spread over `threads`; `on_progress`
 // (may be empty) gets the fraction of runs finished.
-Result<VariantAgents> TrainVariant(const DqnVariant& variant, const std::vector<LoadedSpec>& specs,
+Result<VariantAgents> TrainVariant(const DqnVariant& variant, const std::vector<StudyReward>& specs,
                                    int seeds, int threads,
                                    const std::function<void(double)>& on_progress = {});
 
@@ -59,7 +59,7 @@ struct DqnRow {
 
 // Every reward's row on the plan's tracks, in spec order.
 Result<std::vector<DqnRow>> EvaluateVariant(const VariantAgents& agents,
-                                            const std::vector<LoadedSpec>& specs,
+                                            const std::vector<StudyReward>& specs,
                                             const sim::EvaluationPlan& plan);
 
-}  // namespace ra::cli
+}  // namespace ra::experiments

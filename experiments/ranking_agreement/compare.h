@@ -10,7 +10,7 @@
 
 #include "experiments/ranking_agreement/kendall.h"
 
-namespace ra::cli {
+namespace ra::experiments {
 
 struct Order {
   std::vector<std::string> names;  // best first
@@ -28,12 +28,12 @@ struct SideScores {
 
 struct Comparison {
   Order first, second;
-  experiments::KendallTau steps;   // on mean steps
-  experiments::KendallTau orders;  // on the strict orders
-  experiments::KendallTau abs_d;   // on mean |d|
+  KendallTau steps;   // on mean steps
+  KendallTau orders;  // on the strict orders
+  KendallTau abs_d;   // on mean |d|
 };
 
 Comparison Compare(const std::vector<std::string>& names, const SideScores& first,
                    const SideScores& second);
 
-}  // namespace ra::cli
+}  // namespace ra::experiments
