@@ -30,6 +30,18 @@ std::string Steps(double mean, const Interval95& ci) {
   return fmt::format("{:.1f} [{:.1f}, {:.1f}]", mean, ci.lo, ci.hi);
 }
 
+// "100k" for whole thousands, else the number.
+std::string Count(int n) { return n % 1000 == 0 && n >= 1000 ? fmt::format("{}k", n / 1000) : fmt::format("{}", n); }
+
+std::string Join(const std::vector<int>& v, const char* sep) {
+  std::string out;
+  for (int x : v) out += (out.empty() ? "" : sep) + std::to_string(x);
+  return out;
+}
+
+// Pairs of rewards τ counts over: n (n − 1) / 2.
+std::size_t Pairs(std::size_t n) { return n * (n - 1) / 2; }
+
 mcts::MctsConfig StudyMcts(const SpeedStudy& s) { return mcts::MctsConfig{.iterations = s.args.iterations}; }
 
 nlohmann::json LevelJson(const SpeedStudy& s, const SpeedLevel& level) {
@@ -141,9 +153,9 @@ std::string TauList(const SpeedStudy& s, const SpeedLevel& level) {
                   "side ties every reward), τ on the strict orders (steps, then |d|), τ-b on mean |d|:\n\n";
   for (std::size_t v = 0; v < s.variants.size(); ++v) {
     const Comparison& c = level.comparisons[v];
-    t += fmt::format("- {}: steps **{}**, orders **{}** ({} concordant / {} discordant of 10), |d| **{}**\n",
+    t += fmt::format("- {}: steps **{}**, orders **{}** ({} concordant / {} discordant of {}), |d| **{}**\n",
                      s.variants[v].variant.label, Tau(c.steps.tau_b), Tau(c.orders.tau_b), c.orders.concordant,
-                     c.orders.discordant, Tau(c.abs_d.tau_b));
+                     c.orders.discordant, Pairs(s.names.size()), Tau(c.abs_d.tau_b));
   }
   return t;
 }
@@ -185,31 +197,36 @@ std::string LevelMarkdown(const SpeedStudy& s, const SpeedLevel& level) {
     }
     t += "\n";
   }
-  t += fmt::format("\nCompute at this speed: MCTS {:.1f} s (summed over threads), {} simulator "
-                   "steps; DQN evaluation {:.1f} s, {} simulator steps.\n",
+  t += fmt::format("\nCompute at this speed: MCTS {:.1f} s elapsed, {} simulator steps; DQN evaluation {:.1f} s "
+                   "elapsed (added up over agents), {} simulator steps.\n",
                    level.mcts_wall_s, level.mcts_sim_steps, level.dqn_eval_wall_s, level.dqn_eval_sim_steps);
   return t;
 }
 
 std::string Setup(const SpeedStudy& s) {
   const SpeedStudyArgs& a = s.args;
+  const dqn::DqnConfig& d = s.variants.front().variant.config;
+  const mcts::MctsConfig m = StudyMcts(s);
   std::string md = fmt::format("Command: `{}`\n\n", a.command_line);
-  md += fmt::format("- Rewards: the five paper specs in `{}` (paper_r1 … paper_r5).\n", a.specs_dir);
+  md += fmt::format("- Rewards: the {} paper specs in `{}` ({} … {}).\n", s.names.size(), a.specs_dir,
+                    s.names.front(), s.names.back());
   md += fmt::format("- Evaluation tracks: seeds {} … {} ({} tracks, {} steps at most), shared by "
                     "MCTS and DQN; default environment otherwise.\n",
                     a.seed0, a.seed0 + static_cast<std::uint64_t>(a.tracks) - 1, a.tracks, a.max_steps);
-  md += fmt::format("- DQN: SPEC defaults (64-64 ReLU, lr 5e-4, γ 0.99, replay 100k, batch 64, "
-                    "target sync 1000, ε 1→0.05 over 40 %), {} steps, training seeds 0 … {} per "
-                    "reward, trained at {} m/s on training tracks disjoint from the evaluation "
-                    "seeds; a reward's DQN score is the per-track mean over its {} agents. Variants:",
-                    a.dqn_steps, a.train_seeds - 1, s.train_speed, a.train_seeds);
+  md += fmt::format("- DQN: SPEC defaults ({} ReLU, lr {:g}, γ {:g}, replay {}, batch {}, target sync {}, "
+                    "ε {:g}→{:g} over {:g} %), {} steps, training seeds 0 … {} per reward, trained at {} m/s on "
+                    "training tracks disjoint from the evaluation seeds; a reward's DQN score is the per-track "
+                    "mean over its {} agents. Variants:",
+                    Join(d.hidden, "-"), d.lr, d.gamma, Count(d.replay_capacity), d.batch_size,
+                    d.target_update_every, d.epsilon_start, d.epsilon_end, 100 * d.epsilon_fraction, a.dqn_steps,
+                    a.train_seeds - 1, s.train_speed, a.train_seeds);
   for (const auto& v : s.variants) {
     md += fmt::format(" *{}* (`{}`, {} inputs);", v.variant.label, v.variant.name,
                       v.variant.config.LayerSizes().front());
   }
   md += "\n";
-  md += fmt::format("- MCTS: SPEC defaults ({} iterations per decision, c 0.7071, rollout depth 30, "
-                    "γ 0.99, no normalisation).\n", a.iterations);
+  md += fmt::format("- MCTS: SPEC defaults ({} iterations per decision, c {:g}, rollout depth {}, γ {:g}, {}).\n",
+                    m.iterations, m.c, m.depth, m.gamma, m.normalize ? "normalised rewards" : "no normalisation");
   md += "- Orders: by mean steps before leaving the lane, ties by mean |d|.\n";
   return md;
 }
@@ -232,10 +249,10 @@ std::string ComputeTable(const SpeedStudy& s) {
   std::string md = "\n## Compute\n\n| side | wall s | simulator steps |\n|---|---|---|\n";
   md += fmt::format("| DQN training ({} runs; elapsed / summed over runs) | {:.1f} / {:.1f} | {} |\n", train.runs,
                     train.elapsed_s, train.summed_s, train.steps);
-  md += fmt::format("| DQN evaluation (all speeds, summed over threads) | {:.1f} | {} |\n",
+  md += fmt::format("| DQN evaluation (all speeds, elapsed, added up over agents) | {:.1f} | {} |\n",
                     speeds.dqn_eval_wall_s, speeds.dqn_eval_steps);
-  md += fmt::format("| MCTS ranking (all speeds, references included, summed over threads) | {:.1f} | {} |\n",
-                    speeds.mcts_wall_s, speeds.mcts_steps);
+  md += fmt::format("| MCTS ranking (all speeds, references included, elapsed) | {:.1f} | {} |\n", speeds.mcts_wall_s,
+                    speeds.mcts_steps);
   md += fmt::format("\nTotal elapsed time {:.1f} s on {} threads.\n", s.total_wall_s, s.threads);
   return md;
 }
@@ -272,6 +289,7 @@ nlohmann::json SpeedStudyJson(const SpeedStudy& s) {
                                  {"dqn_variants", variants_json},
                                  {"mcts", mcts::ToJson(StudyMcts(s))},
                                  {"threads", s.threads}};
+  // "_summed" of MCTS is kept as a key for old readers: it is elapsed time added up over speeds.
   const nlohmann::json compute = {{"dqn_training_wall_s_elapsed", train.elapsed_s},
                                   {"dqn_training_wall_s_summed", train.summed_s},
                                   {"dqn_training_sim_steps", train.steps},
