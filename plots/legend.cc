@@ -31,7 +31,7 @@ void DrawLegend(SvgWriter& svg, const Rect& box, const std::vector<LegendEntry>&
       if (!e.style.dash.empty()) a.push_back({"stroke-dasharray", e.style.dash});
       svg.Empty("line", a);
     }
-    if (e.sample == Sample::kMarker || e.sample == Sample::kLineAndMarker) DrawMarker(svg, e.style.marker, x0 + 14, cy, 8, e.style.color);
+    if (e.sample == Sample::kMarker || e.sample == Sample::kLineAndMarker) DrawMarker(svg, e.style.marker, x0 + 14, cy, 8, e.style.color, !e.hollow);
     svg.Label(x0 + 34, cy + 4, Ellipsize(e.label, max_chars));
   }
   if (shown < n) {

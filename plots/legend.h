@@ -23,6 +23,7 @@ struct LegendEntry {
   std::string label;  // user text allowed (escaped by the writer, shortened to fit)
   SeriesStyle style;
   Sample sample;
+  bool hollow = false;  // the marker sample drawn hollow (a second family of lines)
 };
 
 // Stacks the entries top-down in `box` (rows of 18 px); entries that do not fit are
