@@ -2,8 +2,10 @@
 // issue 5 item 6, issue 17). The studies live in experiments/ranking_agreement/ (the
 // fixed-speed study in speed_study.h, the ladder study in ladder_study.h); this file parses
 // the arguments, loads the spec files, shows progress and writes results.json and
-// results.md into --out-dir.
+// results.md into --out-dir (the ladder study also its SVG plots); `experiment plot` draws
+// those plots again from a results.json already written.
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
@@ -14,9 +16,11 @@
 #include "cli/command_registry.h"
 #include "cli/progress_bar.h"
 #include "cli/spec_files.h"
+#include "experiments/ranking_agreement/ladder_plots.h"
 #include "experiments/ranking_agreement/ladder_study.h"
 #include "experiments/ranking_agreement/speed_study.h"
 #include "mcts/ladder_config.h"
+#include "plots/svg_files.h"
 
 namespace ra::cli {
 namespace {
@@ -110,6 +114,33 @@ std::variant<experiments::LadderStudyArgs, int> LadderArgs(const ExperimentArgs&
   return s;
 }
 
+// The ladder study's SVGs into `dir`, each file named on stderr.
+int WritePlots(const std::string& dir, const nlohmann::json& results) {
+  auto files = experiments::LadderStudyPlots(results);
+  if (!files) return Fail(files.error(), kExitUsage);
+  for (const experiments::PlotFile& f : *files) {
+    const std::string path = dir + "/" + f.name;
+    if (auto w = plots::WriteSvgFile(path, f.svg); !w) return Fail(w.error(), kExitFailure);
+    std::fprintf(stderr, "wrote %s\n", path.c_str());
+  }
+  return kExitOk;
+}
+
+// `experiment plot RESULTS.json`: the plots of a finished ladder study, next to its file.
+// A results.json from before the DQN means were recorded gets them from results.md.
+int PlotResults(const std::string& path) {
+  auto text = ReadInput(path);
+  if (!text) return Fail(text.error(), kExitUsage);
+  nlohmann::json results = nlohmann::json::parse(*text, nullptr, false);
+  if (results.is_discarded()) {
+    std::fprintf(stderr, "error: %s is not JSON\n", path.c_str());
+    return kExitUsage;
+  }
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  if (auto md = ReadInput((dir / "results.md").string()); md) experiments::AddDqnFromMarkdown(results, *md);
+  return WritePlots(dir.empty() ? "." : dir.string(), results);
+}
+
 int RunLadder(const ExperimentArgs& a) {
   auto parsed = LadderArgs(a);
   if (const int* code = std::get_if<int>(&parsed)) return *code;
@@ -119,8 +150,11 @@ int RunLadder(const ExperimentArgs& a) {
   if (!rewards) return kExitFailure;
   auto study = experiments::RunLadderStudy(args, *rewards, Bars());
   if (!study) return Fail(study.error(), kExitFailure);
-  return WriteExperimentResults(a.out_dir, experiments::LadderStudyJson(*study),
-                                experiments::LadderStudyMarkdown(*study));
+  const nlohmann::json results = experiments::LadderStudyJson(*study);
+  if (int code = WriteExperimentResults(a.out_dir, results, experiments::LadderStudyMarkdown(*study)); code != kExitOk) {
+    return code;
+  }
+  return WritePlots(a.out_dir, results);
 }
 
 int RunExperiment(const ExperimentArgs& a) {
@@ -181,6 +215,11 @@ CommandRegistrar reg("experiment", [](CLI::App& app, CliContext& ctx) {
     a->variants_given = ra->get_option("--dqn-variants")->count() > 0;
     ctx.exit_code = a->ladder.empty() ? RunExperiment(*a) : RunLadder(*a);
   });
+  auto results = std::make_shared<std::string>();
+  CLI::App* plot = sub->add_subcommand(
+      "plot", "Draw the ladder study's SVGs next to an existing results.json (no rerun)");
+  plot->add_option("results", *results, "results.json of `ranking-agreement --ladder`")->required();
+  plot->callback([results, &ctx] { ctx.exit_code = PlotResults(*results); });
 });
 
 }  // namespace

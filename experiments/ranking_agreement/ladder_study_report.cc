@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "common/stats.h"
 #include "experiments/ranking_agreement/ladder_study.h"
 
 namespace ra::experiments {
@@ -208,6 +209,36 @@ std::string ComputeSection(const LadderStudy& s, const Labels& labels) {
   return md;
 }
 
+// The DQN side per level in the shape of an MCTS ladder's candidates (plots draw both
+// alike): per reward and level the mean over tracks of the per-track mean over agents, its
+// 95 % t interval, and mean |d|.
+nlohmann::json DqnLadderJson(const std::string& axis, const nlohmann::json& levels,
+                             const std::vector<std::string>& names, const std::vector<LevelScores>& side) {
+  nlohmann::json candidates = nlohmann::json::array();
+  for (std::size_t r = 0; r < names.size(); ++r) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (std::size_t l = 0; l < side.size(); ++l) {
+      const auto& steps = side[l].steps[r];
+      const auto& abs_d = side[l].abs_d[r];
+      std::vector<double> per_track(steps.front().size(), 0.0);
+      double d = 0;
+      for (std::size_t a = 0; a < steps.size(); ++a) {
+        for (std::size_t t = 0; t < per_track.size(); ++t) {
+          per_track[t] += steps[a][t] / static_cast<double>(steps.size());
+          d += abs_d[a][t];
+        }
+      }
+      const Interval95 ci = MeanCI95(per_track);
+      rows.push_back({{"level", levels[l]},
+                      {"mean_steps", Mean(per_track)},
+                      {"ci95", {Num(ci.lo), Num(ci.hi)}},
+                      {"mean_abs_d", d / static_cast<double>(steps.size() * per_track.size())}});
+    }
+    candidates.push_back({{"name", names[r]}, {"levels", rows}});
+  }
+  return {{"axis", axis}, {"levels", levels}, {"candidates", candidates}};
+}
+
 }  // namespace
 
 nlohmann::json LadderStudyJson(const LadderStudy& s) {
@@ -246,8 +277,12 @@ nlohmann::json LadderStudyJson(const LadderStudy& s) {
       {"speed_ladder",
        {{"per_level", PerLevelJson(s, main.per_level)},
         {"areas", TauJson(main.areas)},
-        {"mcts_ladder", mcts::ToJson(*main.speed_ladder)}}},
-      {"budget_ladder", {{"areas", TauJson(main.budget_tau)}, {"mcts_ladder", mcts::ToJson(*main.budget_ladder)}}},
+        {"mcts_ladder", mcts::ToJson(*main.speed_ladder)},
+        {"dqn", DqnLadderJson("speed", a.speed_ladder.levels, s.names, s.dqn_speed)}}},
+      {"budget_ladder",
+       {{"areas", TauJson(main.budget_tau)},
+        {"mcts_ladder", mcts::ToJson(*main.budget_ladder)},
+        {"dqn", DqnLadderJson("training_steps", budget_levels, s.names, s.dqn_budget)}}},
       {"rollouts", rollouts_json},
       {"compute",
        {{"mcts_cpu_s", cost.mcts_cpu_s},

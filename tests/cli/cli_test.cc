@@ -237,6 +237,14 @@ TEST(Cli, LadderStudyWritesTauPerLevelWithIntervalsForTheGivenSpecs) {
   // 3 rewards × 2 seeds at 2 speeds (2000 steps) and at the 1000-step budget.
   EXPECT_EQ(j["compute"]["dqn_training_env_steps"].get<std::int64_t>(), 3 * 2 * (2000 * 2 + 1000));
   EXPECT_EQ(RunCli("experiment ranking-agreement --ladder iterations=5,10 --out-dir " + dir.string()).exit_code, 2);
+  // The plots beside the results, with the DQN means per level; `experiment plot` redraws them.
+  EXPECT_EQ(j["speed_ladder"]["dqn"]["candidates"].size(), 3u);
+  EXPECT_EQ(j["budget_ladder"]["dqn"]["levels"].size(), 2u);
+  for (const char* svg : {"ladder_random.svg", "budget.svg"}) EXPECT_TRUE(std::filesystem::exists(dir / svg)) << svg;
+  std::filesystem::remove(dir / "budget.svg");
+  EXPECT_EQ(RunCli("experiment plot " + (dir / "results.json").string()).exit_code, 0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "budget.svg"));
+  EXPECT_EQ(RunCli("experiment plot " + (dir / "results.md").string()).exit_code, 2);
 }
 
 TEST(Cli, ExperimentWritesBothOrdersAndKendallTau) {

@@ -1,2 +1,2 @@
-# Statistics of the experiments in experiments/ (header-only).
-ra_add_test(experiments_test SOURCES kendall_test.cc DEPS ra_experiments)
+# The experiments' engine in experiments/: Kendall's τ, the ladder study's plots.
+ra_add_test(experiments_test SOURCES kendall_test.cc ladder_plots_test.cc DEPS ra_experiments)
