@@ -31,7 +31,7 @@ struct PolicyStats {
   double mean_return = 0;       // mean undiscounted return under the scoring reward
   int episodes = 0;
   std::int64_t sim_steps = 0;   // simulator steps spent, planning included
-  double wall_s = 0;            // wall time of this row's episodes, summed over threads, s
+  double wall_s = 0;            // the episodes' elapsed times added up, s (more than elapsed with threads)
   std::vector<std::uint64_t> seeds;  // per episode, in seed order
   std::vector<double> steps;         // per episode steps, aligned with `seeds`
   std::vector<double> returns;       // per episode returns
