@@ -1,3 +1,3 @@
 ra_add_library(ra_common
-  SOURCES error.cc json_reader.cc parallel.cc stats.cc
-  DEPS nlohmann_json::nlohmann_json Threads::Threads)
+  SOURCES config_fields.cc error.cc json_reader.cc parallel.cc stats.cc
+  DEPS nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)

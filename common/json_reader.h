@@ -25,6 +25,8 @@ class JsonReader {
   Status Unsigned(std::string_view key, std::uint64_t& out);
   Status Bool(std::string_view key, bool& out);
   Status String(std::string_view key, std::string& out);
+  // The value of `key` (marked as read), or null when absent; the caller reads it.
+  const nlohmann::json* Child(std::string_view key) { return Find(key); }
 
   // Fails with the first key of the object not among those read so far.
   Status RejectUnknown() const;
