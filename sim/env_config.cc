@@ -4,8 +4,6 @@
 
 #include <fmt/format.h>
 
-#include "common/json_reader.h"
-
 namespace ra::sim {
 namespace {
 
@@ -13,46 +11,42 @@ constexpr const char* kPrefix = "env";
 
 std::string F(const char* name) { return std::string(kPrefix) + "." + name; }
 
-Status Positive(const char* name, double v) {
-  if (!std::isfinite(v)) return FieldError(F(name), "must be a finite number");
-  if (v <= 0) return FieldError(F(name), "must be > 0, got " + std::to_string(v));
-  return {};
-}
-
-Status NonNegative(const char* name, double v) {
-  if (!std::isfinite(v)) return FieldError(F(name), "must be a finite number");
-  if (v < 0) return FieldError(F(name), "must be >= 0, got " + std::to_string(v));
-  return {};
-}
+using namespace ra::config;
+using C = EnvConfig;
 
 }  // namespace
 
+const Table<EnvConfig>& EnvConfigFields() {
+  static const Table<C> table = {
+      Number("speed", &C::speed, "m/s", InLoOpen(0, 100), "constant longitudinal speed v"),
+      Number("lf", &C::lf, "m", Gt(0), "centre of mass to front axle"),
+      Number("lr", &C::lr, "m", Gt(0), "centre of mass to rear axle"),
+      Number("dt", &C::dt, "s", Gt(0), "control and integration step"),
+      Number("delta_max", &C::delta_max, "rad", InOpen(0, 1.5), "steering clamp \\|δ\\| ≤ delta_max"),
+      Number("steer_step", &C::steer_step, "rad", Gt(0), "magnitude of the ± steering increment per action"),
+      Number("lane_half_width", &C::lane_half_width, "m", Gt(0), "w: the largest allowed \\|d\\| of the centre of mass"),
+      Integer("max_steps", &C::max_steps, "steps", In(1, kMaxStepsCap), "truncation limit"),
+      Number("lookahead", &C::lookahead, "m", Gt(0), "spacing Δ_look of the 8 lookahead points"),
+      Number("kappa_max", &C::kappa_max, "1/m", Gt(0), "largest \\|curvature\\| of a segment (1/30)"),
+      Number("segment_min", &C::segment_min, "m", Gt(0), "shortest constant-curvature segment"),
+      Number("segment_max", &C::segment_max, "m", Gt(0), "longest constant-curvature segment, ≥ `segment_min`"),
+      Number("ramp", &C::ramp, "m", Gt(0), "clothoid length for a curvature change of `kappa_max`"),
+      Number("straight_prob", &C::straight_prob, "", In(0, 1), "probability that a segment is straight"),
+      Number("heading_limit", &C::heading_limit, "rad", InLoOpen(0, 1.4),
+             "\\|track heading\\| beyond which the generator turns back (≈ 60°)"),
+      Number("sample_spacing", &C::sample_spacing, "m", InLoOpen(0, 5), "centerline sample spacing"),
+      Number("start_offset_max", &C::start_offset_max, "m", Ge(0),
+             "\\|d₀\\| bound of the seeded start, < `lane_half_width`"),
+      Number("start_heading_max", &C::start_heading_max, "rad", Ge(0), "\\|ψ₀\\| bound of the seeded start"),
+  };
+  return table;
+}
+
 Status EnvConfig::Validate() const {
-  for (auto [name, v] : {std::pair{"speed", speed}, {"lf", lf}, {"lr", lr}, {"dt", dt},
-                         {"delta_max", delta_max}, {"steer_step", steer_step},
-                         {"lane_half_width", lane_half_width}, {"lookahead", lookahead},
-                         {"kappa_max", kappa_max}, {"segment_min", segment_min},
-                         {"segment_max", segment_max}, {"ramp", ramp},
-                         {"heading_limit", heading_limit}, {"sample_spacing", sample_spacing}}) {
-    if (auto s = Positive(name, v); !s) return s;
-  }
-  for (auto [name, v] : {std::pair{"straight_prob", straight_prob},
-                         {"start_offset_max", start_offset_max},
-                         {"start_heading_max", start_heading_max}}) {
-    if (auto s = NonNegative(name, v); !s) return s;
-  }
-  if (max_steps < 1 || max_steps > kMaxStepsCap) {
-    return FieldError(F("max_steps"), "must be in [1, " + std::to_string(kMaxStepsCap) +
-                                          "], got " + std::to_string(max_steps));
-  }
-  if (speed > 100) return FieldError(F("speed"), "must be <= 100 m/s");
-  if (delta_max >= 1.5) return FieldError(F("delta_max"), "must be < 1.5 rad");
-  if (straight_prob > 1) return FieldError(F("straight_prob"), "must be in [0, 1]");
+  RA_TRY(ValidateFields(EnvConfigFields(), *this, kPrefix));
   if (segment_max < segment_min) {
     return FieldError(F("segment_max"), "must be >= env.segment_min");
   }
-  if (heading_limit > 1.4) return FieldError(F("heading_limit"), "must be <= 1.4 rad");
-  if (sample_spacing > 5) return FieldError(F("sample_spacing"), "must be <= 5 m");
   if (start_offset_max >= lane_half_width) {
     return FieldError(F("start_offset_max"), "must be < env.lane_half_width");
   }
@@ -70,54 +64,10 @@ Status EnvConfig::Validate() const {
   return {};
 }
 
-nlohmann::json ToJson(const EnvConfig& c) {
-  return {{"speed", c.speed},
-          {"lf", c.lf},
-          {"lr", c.lr},
-          {"dt", c.dt},
-          {"delta_max", c.delta_max},
-          {"steer_step", c.steer_step},
-          {"lane_half_width", c.lane_half_width},
-          {"max_steps", c.max_steps},
-          {"lookahead", c.lookahead},
-          {"kappa_max", c.kappa_max},
-          {"segment_min", c.segment_min},
-          {"segment_max", c.segment_max},
-          {"ramp", c.ramp},
-          {"straight_prob", c.straight_prob},
-          {"heading_limit", c.heading_limit},
-          {"sample_spacing", c.sample_spacing},
-          {"start_offset_max", c.start_offset_max},
-          {"start_heading_max", c.start_heading_max}};
-}
+nlohmann::json ToJson(const EnvConfig& c) { return config::ToJson(EnvConfigFields(), c); }
 
 Result<EnvConfig> EnvConfigFromJson(const nlohmann::json& j, const EnvConfig& base) {
-  EnvConfig c = base;
-  JsonReader r(j, kPrefix);
-  Status s;
-  auto read = [&](const char* key, double& out) {
-    if (s) s = r.Number(key, out);
-  };
-  read("speed", c.speed);
-  read("lf", c.lf);
-  read("lr", c.lr);
-  read("dt", c.dt);
-  read("delta_max", c.delta_max);
-  read("steer_step", c.steer_step);
-  read("lane_half_width", c.lane_half_width);
-  if (s) s = r.Integer("max_steps", c.max_steps);
-  read("lookahead", c.lookahead);
-  read("kappa_max", c.kappa_max);
-  read("segment_min", c.segment_min);
-  read("segment_max", c.segment_max);
-  read("ramp", c.ramp);
-  read("straight_prob", c.straight_prob);
-  read("heading_limit", c.heading_limit);
-  read("sample_spacing", c.sample_spacing);
-  read("start_offset_max", c.start_offset_max);
-  read("start_heading_max", c.start_heading_max);
-  RA_TRY(s);
-  RA_TRY(r.RejectUnknown());
+  RA_ASSIGN_OR_RETURN(EnvConfig c, config::FromJson(EnvConfigFields(), j, kPrefix, base));
   RA_TRY(c.Validate());
   return c;
 }

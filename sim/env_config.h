@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/config_fields.h"
 #include "common/error.h"
 
 namespace ra::sim {
@@ -46,6 +47,10 @@ struct EnvConfig {
 };
 
 inline constexpr int kMaxStepsCap = 100000;  // largest max_steps a config may ask for
+
+// The field table (sim/env_config.cc): names, units, ranges, doc lines; drives the JSON,
+// the per-field checks of Validate, docs/environment.md's table and the OpenAPI schema.
+const config::Table<EnvConfig>& EnvConfigFields();
 
 nlohmann::json ToJson(const EnvConfig& config);
 // Starts from `base` (defaults unless given), overrides the keys present, rejects
