@@ -1,101 +1,66 @@
 #include "mcts/mcts_config.h"
 
-#include <array>
-#include <cmath>
 #include <utility>
-
-#include "common/json_reader.h"
 
 namespace ra::mcts {
 
 namespace {
 
-constexpr std::array<std::pair<RolloutPolicy, std::string_view>, 4> kRollouts = {{
+constexpr std::pair<RolloutPolicy, std::string_view> kRollouts[] = {
     {RolloutPolicy::kRandom, "random"},
     {RolloutPolicy::kHold, "hold"},
     {RolloutPolicy::kPurePursuit, "pure_pursuit"},
     {RolloutPolicy::kGreedy, "greedy"},
-}};
+};
+
+constexpr std::pair<BudgetKind, std::string_view> kBudgets[] = {
+    {BudgetKind::kIterations, "iterations"},
+    {BudgetKind::kSimSteps, "sim_steps"},
+};
+
+using namespace ra::config;
+using C = MctsConfig;
 
 }  // namespace
 
-std::string_view RolloutName(RolloutPolicy policy) {
-  for (const auto& [p, name] : kRollouts) {
-    if (p == policy) return name;
-  }
-  return "random";
+const Table<MctsConfig>& MctsConfigFields() {
+  static const Table<C> table = [] {
+    Table<C> t = {
+        Integer("iterations", &C::iterations, "", In(1, kMaxIterations), "K: search iterations per decision"),
+        Number("c", &C::c, "", In(0, 1000), "exploration constant of 2·c·sqrt(2 ln N / n)"),
+        Integer("depth", &C::depth, "steps", In(1, kMaxDepth),
+                "H: planning horizon from the decision (tree + rollout)"),
+        Number("gamma", &C::gamma, "", InLoOpen(0, 1), "discount of rewards along a simulation"),
+        Integer("seed", &C::seed, "", Ge(0), "rollout RNG seed, mixed with each track seed"),
+        Bool("normalize", &C::normalize,
+             "rescale backed-up returns by the tree's running min/max (false is the paper's setting)"),
+        Enum("budget", &C::budget, kBudgets, "what bounds a decision's search: `iterations` or `sim_steps`"),
+        Integer("sim_steps", &C::sim_steps, "steps", In(1, kMaxSimStepsPerDecision),
+                "simulator steps per decision when `budget` is `sim_steps` (checked only then)"),
+        Bool("reuse", &C::reuse, "keep the played child's subtree for the next decision"),
+        Enum("rollout", &C::rollout, kRollouts, "the policy that plays out a leaf (random is the paper's)"),
+    };
+    for (Field<C>& f : t) {
+      if (f.name == "sim_steps") f.checked_if = [](const C& c) { return c.budget == BudgetKind::kSimSteps; };
+    }
+    return t;
+  }();
+  return table;
 }
+
+std::string_view RolloutName(RolloutPolicy policy) { return NameOf(kRollouts, policy); }
 
 Result<RolloutPolicy> RolloutFromName(std::string_view name) {
-  for (const auto& [p, n] : kRollouts) {
-    if (n == name) return p;
-  }
-  return FieldError("mcts.rollout", "must be \"random\", \"hold\", \"pure_pursuit\" or \"greedy\", got \"" +
-                                        std::string(name) + "\"");
+  if (auto p = ValueOf(kRollouts, name)) return *p;
+  return FieldError("mcts.rollout", AllowedMessage(NamesOf(kRollouts)) + ", got \"" + std::string(name) + "\"");
 }
 
-Status MctsConfig::Validate() const {
-  if (iterations < 1 || iterations > kMaxIterations) {
-    return FieldError("mcts.iterations",
-                      "must be in [1, " + std::to_string(kMaxIterations) + "], got " +
-                          std::to_string(iterations));
-  }
-  if (!std::isfinite(c) || c < 0 || c > 1000) {
-    return FieldError("mcts.c", "must be a finite number in [0, 1000]");
-  }
-  if (depth < 1 || depth > kMaxDepth) {
-    return FieldError("mcts.depth", "must be in [1, " + std::to_string(kMaxDepth) + "], got " +
-                                        std::to_string(depth));
-  }
-  if (!std::isfinite(gamma) || gamma <= 0 || gamma > 1) {
-    return FieldError("mcts.gamma", "must be in (0, 1]");
-  }
-  if (budget == BudgetKind::kSimSteps && (sim_steps < 1 || sim_steps > kMaxSimStepsPerDecision)) {
-    return FieldError("mcts.sim_steps",
-                      "must be in [1, " + std::to_string(kMaxSimStepsPerDecision) + "]");
-  }
-  return {};
-}
+Status MctsConfig::Validate() const { return ValidateFields(MctsConfigFields(), *this, "mcts"); }
 
-nlohmann::json ToJson(const MctsConfig& c) {
-  return {{"iterations", c.iterations},
-          {"c", c.c},
-          {"depth", c.depth},
-          {"gamma", c.gamma},
-          {"seed", c.seed},
-          {"normalize", c.normalize},
-          {"budget", c.budget == BudgetKind::kIterations ? "iterations" : "sim_steps"},
-          {"sim_steps", c.sim_steps},
-          {"reuse", c.reuse},
-          {"rollout", RolloutName(c.rollout)}};
-}
+nlohmann::json ToJson(const MctsConfig& c) { return config::ToJson(MctsConfigFields(), c); }
 
 Result<MctsConfig> MctsConfigFromJson(const nlohmann::json& j, const MctsConfig& base) {
-  MctsConfig c = base;
-  JsonReader r(j, "mcts");
-  std::string budget = c.budget == BudgetKind::kIterations ? "iterations" : "sim_steps";
-  Status s = r.Integer("iterations", c.iterations);
-  if (s) s = r.Number("c", c.c);
-  if (s) s = r.Integer("depth", c.depth);
-  if (s) s = r.Number("gamma", c.gamma);
-  if (s) s = r.Unsigned("seed", c.seed);
-  if (s) s = r.Bool("normalize", c.normalize);
-  if (s) s = r.String("budget", budget);
-  if (s) s = r.Integer("sim_steps", c.sim_steps);
-  if (s) s = r.Bool("reuse", c.reuse);
-  std::string rollout(RolloutName(c.rollout));
-  if (s) s = r.String("rollout", rollout);
-  if (s) s = r.RejectUnknown();
-  RA_TRY(s);
-  if (budget == "iterations") {
-    c.budget = BudgetKind::kIterations;
-  } else if (budget == "sim_steps") {
-    c.budget = BudgetKind::kSimSteps;
-  } else {
-    return FieldError("mcts.budget", "must be \"iterations\" or \"sim_steps\", got \"" + budget + "\"");
-  }
-  RA_ASSIGN_OR_RETURN(auto policy, RolloutFromName(rollout));
-  c.rollout = policy;
+  RA_ASSIGN_OR_RETURN(MctsConfig c, config::FromJson(MctsConfigFields(), j, "mcts", base));
   RA_TRY(c.Validate());
   return c;
 }

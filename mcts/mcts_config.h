@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/config_fields.h"
 #include "common/error.h"
 
 namespace ra::mcts {
@@ -49,6 +50,9 @@ struct MctsConfig {
 
   Status Validate() const;
 };
+
+// The field table (mcts/mcts_config.cc): JSON, per-field checks, docs/config.md, OpenAPI.
+const config::Table<MctsConfig>& MctsConfigFields();
 
 nlohmann::json ToJson(const MctsConfig& config);
 Result<MctsConfig> MctsConfigFromJson(const nlohmann::json& j, const MctsConfig& base = {});
