@@ -1,105 +1,61 @@
 #include "baselines/mpc_config.h"
 
-#include <cmath>
 #include <string>
-
-#include "common/json_reader.h"
+#include <utility>
 
 namespace ra::baselines {
 namespace {
 
-std::string F(const char* name) { return std::string("mpc.") + name; }
+constexpr std::pair<MpcMode, std::string_view> kModes[] = {{MpcMode::kFull, "full"}, {MpcMode::kReceding, "receding"}};
+constexpr std::pair<MpcObjective, std::string_view> kObjectives[] = {{MpcObjective::kTracking, "tracking"},
+                                                                     {MpcObjective::kReward, "reward"}};
 
-Status InRange(const char* name, double v, double lo, double hi) {
-  if (!std::isfinite(v) || v < lo || v > hi) {
-    return FieldError(F(name), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                                   "], got " + std::to_string(v));
-  }
-  return {};
-}
+using namespace ra::config;
+using C = MpcConfig;
 
 }  // namespace
 
-std::string_view MpcModeName(MpcMode m) { return m == MpcMode::kFull ? "full" : "receding"; }
-std::string_view MpcObjectiveName(MpcObjective o) {
-  return o == MpcObjective::kTracking ? "tracking" : "reward";
+const Table<MpcConfig>& MpcConfigFields() {
+  static const Table<C> table = {
+      Enum("mode", &C::mode, kModes, "`full`: one NLP over the whole episode; `receding`: a horizon-H NLP every step"),
+      Integer("horizon", &C::horizon, "steps", In(1, kMaxHorizon), "H (receding only)"),
+      Enum("objective", &C::objective, kObjectives,
+           "`tracking`: minimise Σ w_d d² + w_ψ ψ²; `reward`: maximise the first reward (smoothed)"),
+      Number("w_d", &C::w_d, "1/m²", In(0, 1e6), "tracking weight on d²"),
+      Number("w_psi", &C::w_psi, "1/rad²", In(0, 1e6), "tracking weight on ψ²"),
+      Number("w_ddelta", &C::w_ddelta, "1/rad²", In(0, 1e6), "weight on Δδ² (both objectives)"),
+      Number("reward_scale", &C::reward_scale, "", In(1e-6, 1e6), "reward objective: minimise −scale·Σ r"),
+      Number("smooth_epsilon", &C::smooth_epsilon, "", In(1e-9, 1.0),
+             "smoothing of abs/min/max/clamp/sign (reward objective)"),
+      Number("lane_margin", &C::lane_margin, "m", In(0, 1.0), "kept from the lane edge by the NLP"),
+      Bool("quantize", &C::quantize, "receding: drive the nearest discrete action"),
+      Integer("max_iterations", &C::max_iterations, "", In(1, kMaxMpcIterations), "Ipopt max_iter per NLP"),
+      Number("time_limit_s", &C::time_limit_s, "s", In(1e-3, kMaxMpcTimeLimit), "per NLP, CPU and wall clock"),
+      Number("tolerance", &C::tolerance, "", In(1e-12, 1e-2), "Ipopt tol"),
+      Bool("exact_hessian", &C::exact_hessian, "false: L-BFGS (Ipopt limited-memory)"),
+      Integer("anchor_rounds", &C::anchor_rounds, "", In(0, 10),
+              "re-solves after re-anchoring the lane model (full)"),
+      Number("anchor_tolerance", &C::anchor_tolerance, "m", In(0.1, 10.0),
+             "a node may drift this far from its anchor before a re-solve"),
+  };
+  return table;
 }
 
+std::string_view MpcModeName(MpcMode m) { return NameOf(kModes, m); }
+std::string_view MpcObjectiveName(MpcObjective o) { return NameOf(kObjectives, o); }
+
 Status MpcConfig::Validate() const {
-  if (auto s = InRange("horizon", horizon, 1, kMaxHorizon); !s) return s;
-  for (auto [name, v] : {std::pair{"w_d", w_d}, {"w_psi", w_psi}, {"w_ddelta", w_ddelta}}) {
-    if (auto s = InRange(name, v, 0, 1e6); !s) return s;
-  }
+  RA_TRY(ValidateFields(MpcConfigFields(), *this, "mpc"));
   if (objective == MpcObjective::kTracking && w_d + w_psi + w_ddelta <= 0) {
-    return FieldError(F("w_d"), "tracking needs at least one positive weight");
+    return FieldError("mpc.w_d", "tracking needs at least one positive weight");
   }
-  if (auto s = InRange("reward_scale", reward_scale, 1e-6, 1e6); !s) return s;
-  if (auto s = InRange("smooth_epsilon", smooth_epsilon, 1e-9, 1.0); !s) return s;
-  if (auto s = InRange("lane_margin", lane_margin, 0, 1.0); !s) return s;
-  if (auto s = InRange("max_iterations", max_iterations, 1, kMaxMpcIterations); !s) return s;
-  if (auto s = InRange("time_limit_s", time_limit_s, 1e-3, kMaxMpcTimeLimit); !s) return s;
-  if (auto s = InRange("tolerance", tolerance, 1e-12, 1e-2); !s) return s;
-  if (auto s = InRange("anchor_rounds", anchor_rounds, 0, 10); !s) return s;
-  if (auto s = InRange("anchor_tolerance", anchor_tolerance, 0.1, 10.0); !s) return s;
   return {};
 }
 
-nlohmann::json ToJson(const MpcConfig& c) {
-  return {{"mode", MpcModeName(c.mode)},
-          {"horizon", c.horizon},
-          {"objective", MpcObjectiveName(c.objective)},
-          {"w_d", c.w_d},
-          {"w_psi", c.w_psi},
-          {"w_ddelta", c.w_ddelta},
-          {"reward_scale", c.reward_scale},
-          {"smooth_epsilon", c.smooth_epsilon},
-          {"lane_margin", c.lane_margin},
-          {"quantize", c.quantize},
-          {"max_iterations", c.max_iterations},
-          {"time_limit_s", c.time_limit_s},
-          {"tolerance", c.tolerance},
-          {"exact_hessian", c.exact_hessian},
-          {"anchor_rounds", c.anchor_rounds},
-          {"anchor_tolerance", c.anchor_tolerance}};
-}
+nlohmann::json ToJson(const MpcConfig& c) { return config::ToJson(MpcConfigFields(), c); }
 
 Result<MpcConfig> MpcConfigFromJson(const nlohmann::json& j, const MpcConfig& base) {
-  MpcConfig c = base;
-  JsonReader r(j, "mpc");
-  std::string mode(MpcModeName(c.mode)), objective(MpcObjectiveName(c.objective));
-  Status s = r.String("mode", mode);
-  if (s) s = r.Integer("horizon", c.horizon);
-  if (s) s = r.String("objective", objective);
-  if (s) s = r.Number("w_d", c.w_d);
-  if (s) s = r.Number("w_psi", c.w_psi);
-  if (s) s = r.Number("w_ddelta", c.w_ddelta);
-  if (s) s = r.Number("reward_scale", c.reward_scale);
-  if (s) s = r.Number("smooth_epsilon", c.smooth_epsilon);
-  if (s) s = r.Number("lane_margin", c.lane_margin);
-  if (s) s = r.Bool("quantize", c.quantize);
-  if (s) s = r.Integer("max_iterations", c.max_iterations);
-  if (s) s = r.Number("time_limit_s", c.time_limit_s);
-  if (s) s = r.Number("tolerance", c.tolerance);
-  if (s) s = r.Bool("exact_hessian", c.exact_hessian);
-  if (s) s = r.Integer("anchor_rounds", c.anchor_rounds);
-  if (s) s = r.Number("anchor_tolerance", c.anchor_tolerance);
-  if (s) s = r.RejectUnknown();
-  RA_TRY(s);
-  if (mode == "full") {
-    c.mode = MpcMode::kFull;
-  } else if (mode == "receding") {
-    c.mode = MpcMode::kReceding;
-  } else {
-    return FieldError(F("mode"), "must be \"full\" or \"receding\", got \"" + mode + "\"");
-  }
-  if (objective == "tracking") {
-    c.objective = MpcObjective::kTracking;
-  } else if (objective == "reward") {
-    c.objective = MpcObjective::kReward;
-  } else {
-    return FieldError(F("objective"),
-                      "must be \"tracking\" or \"reward\", got \"" + objective + "\"");
-  }
+  RA_ASSIGN_OR_RETURN(MpcConfig c, config::FromJson(MpcConfigFields(), j, "mpc", base));
   RA_TRY(c.Validate());
   return c;
 }

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/config_fields.h"
 #include "common/error.h"
 
 namespace ra::baselines {
@@ -41,6 +42,9 @@ struct MpcConfig {
 
   Status Validate() const;
 };
+
+// The field table (baselines/mpc_config.cc): JSON, per-field checks, docs/config.md, OpenAPI.
+const config::Table<MpcConfig>& MpcConfigFields();
 
 nlohmann::json ToJson(const MpcConfig& config);
 // Starts from `base`, overrides the keys present, rejects unknown keys, validates.
