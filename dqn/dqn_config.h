@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/config_fields.h"
 #include "common/error.h"
 #include "dqn/agent_input.h"
 #include "sim/env_config.h"
@@ -65,6 +66,9 @@ struct DqnConfig {
   // Layer sizes of the network: {InputShape().Size(), hidden..., 3}.
   std::vector<int> LayerSizes() const;
 };
+
+// The field table (dqn/dqn_config.cc): JSON, per-field checks, docs/dqn.md, OpenAPI.
+const config::Table<DqnConfig>& DqnConfigFields();
 
 nlohmann::json ToJson(const DqnConfig& config);
 // Starts from `base`, overrides the keys present, rejects unknown keys, validates.
