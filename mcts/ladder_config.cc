@@ -6,7 +6,6 @@
 
 #include <fmt/format.h>
 
-#include "common/json_reader.h"
 #include "mcts/mcts_config.h"
 
 namespace ra::mcts {
@@ -19,21 +18,13 @@ constexpr std::pair<LadderAxis, std::string_view> kAxes[] = {
 };
 
 Result<LadderAxis> AxisFromName(std::string_view name) {
-  for (const auto& [axis, n] : kAxes) {
-    if (n == name) return axis;
-  }
-  return FieldError("ladder.axis", "must be \"speed\", \"iterations\" or \"lane_half_width\", got \"" +
-                                       std::string(name) + "\"");
+  if (auto axis = config::ValueOf(kAxes, name)) return *axis;
+  return FieldError("ladder.axis", config::AllowedMessage(config::NamesOf(kAxes)) + ", got \"" + std::string(name) + "\"");
 }
 
 }  // namespace
 
-std::string_view AxisName(LadderAxis axis) {
-  for (const auto& [a, n] : kAxes) {
-    if (a == axis) return n;
-  }
-  return "speed";
-}
+std::string_view AxisName(LadderAxis axis) { return config::NameOf(kAxes, axis); }
 
 Status LadderConfig::Validate() const {
   const int n = static_cast<int>(levels.size());
@@ -95,42 +86,54 @@ Result<LadderConfig> ParseLadder(std::string_view text) {
   return ladder;
 }
 
-nlohmann::json ToJson(const LadderConfig& ladder) {
-  nlohmann::json levels = nlohmann::json::array();
-  for (double v : ladder.levels) {
-    if (ladder.axis == LadderAxis::kIterations) {
-      levels.push_back(static_cast<int>(v));
-    } else {
-      levels.push_back(v);
-    }
-  }
-  return {{"axis", AxisName(ladder.axis)}, {"levels", levels}, {"early_stop", ladder.early_stop}};
+const config::Table<LadderConfig>& LadderConfigFields() {
+  using C = LadderConfig;
+  static const config::Table<C> table = [] {
+    config::Field<C> axis = config::Enum("axis", &C::axis, kAxes, "the swept axis: `env.speed`, `mcts.iterations` or `env.lane_half_width`");
+    axis.required = true;
+    auto levels = config::MakeField<C>("levels", config::FieldType::kArray, "", {},
+                                       "2–8 values, easy → hard for speed (increasing) and lane_half_width "
+                                       "(decreasing); iterations increasing (whole numbers)");
+    levels.required = true;
+    levels.range_text = "2–" + std::to_string(kMaxLadderLevels) + " numbers > 0";
+    levels.schema = {{"minItems", 2}, {"maxItems", kMaxLadderLevels}, {"items", {{"type", "number"}}}};
+    levels.get = [](const C& ladder) {
+      nlohmann::json out = nlohmann::json::array();
+      for (double v : ladder.levels) {
+        if (ladder.axis == LadderAxis::kIterations) {
+          out.push_back(static_cast<int>(v));
+        } else {
+          out.push_back(v);
+        }
+      }
+      return out;
+    };
+    levels.read = [](C& ladder, JsonReader& r) -> Status {
+      const nlohmann::json* v = r.Child("levels");
+      if (!v) return {};
+      if (!v->is_array()) return FieldError("ladder.levels", "is required: an array of numbers");
+      for (const auto& level : *v) {
+        if (!level.is_number()) return FieldError("ladder.levels", "must hold numbers only");
+        ladder.levels.push_back(level.get<double>());
+        if (static_cast<int>(ladder.levels.size()) > kMaxLadderLevels) break;  // Validate names the cap
+      }
+      return {};
+    };
+    return config::Table<C>{
+        std::move(axis), std::move(levels),
+        config::Bool("early_stop", &C::early_stop,
+                     "skip harder levels for a candidate that clearly failed one (Wilson 95 % upper bound "
+                     "of its success rate < 0.5)"),
+    };
+  }();
+  return table;
 }
+
+nlohmann::json ToJson(const LadderConfig& ladder) { return config::ToJson(LadderConfigFields(), ladder); }
 
 Result<LadderConfig> LadderConfigFromJson(const nlohmann::json& j) {
   if (!j.is_object()) return FieldError("ladder", "must be an object {\"axis\", \"levels\"}");
-  LadderConfig ladder;
-  JsonReader r(j, "ladder");
-  std::string axis;
-  Status s = r.String("axis", axis);
-  if (s) s = r.Bool("early_stop", ladder.early_stop);
-  RA_TRY(s);
-  if (!j.contains("axis")) return FieldError("ladder.axis", "is required");
-  if (!j.contains("levels") || !j.at("levels").is_array()) {
-    return FieldError("ladder.levels", "is required: an array of numbers");
-  }
-  for (const auto& v : j.at("levels")) {
-    if (!v.is_number()) return FieldError("ladder.levels", "must hold numbers only");
-    ladder.levels.push_back(v.get<double>());
-    if (static_cast<int>(ladder.levels.size()) > kMaxLadderLevels) break;  // Validate names the cap
-  }
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    if (it.key() != "axis" && it.key() != "levels" && it.key() != "early_stop") {
-      return FieldError("ladder." + it.key(), "unknown key");
-    }
-  }
-  RA_ASSIGN_OR_RETURN(auto a, AxisFromName(axis));
-  ladder.axis = a;
+  RA_ASSIGN_OR_RETURN(LadderConfig ladder, config::FromJson(LadderConfigFields(), j, "ladder", LadderConfig{}));
   RA_TRY(ladder.Validate());
   return ladder;
 }

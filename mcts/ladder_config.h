@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/config_fields.h"
 #include "common/error.h"
 
 namespace ra::mcts {
@@ -39,6 +40,8 @@ struct LadderConfig {
 std::string_view AxisName(LadderAxis axis);
 // The CLI's form, "speed=10,20,30".
 Result<LadderConfig> ParseLadder(std::string_view text);
+// The field table (mcts/ladder_config.cc): JSON, docs/config.md, OpenAPI `LadderRequest`.
+const config::Table<LadderConfig>& LadderConfigFields();
 // {"axis": "speed", "levels": [10, 20], "early_stop": true}; iterations levels as integers.
 nlohmann::json ToJson(const LadderConfig& ladder);
 Result<LadderConfig> LadderConfigFromJson(const nlohmann::json& j);

@@ -51,6 +51,10 @@ struct RankConfig {
   Status Validate() const;
 };
 
+// The JSON fields of a ranking (mcts/rank_json.cc; `threads` is not one: results do not
+// depend on it): JSON, the per-field checks, docs/config.md, the OpenAPI schema.
+const config::Table<RankConfig>& RankConfigFields();
+
 nlohmann::json ToJson(const RankConfig& config);
 Result<RankConfig> RankConfigFromJson(const nlohmann::json& j, const RankConfig& base = {});
 

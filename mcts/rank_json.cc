@@ -8,6 +8,61 @@
 
 namespace ra::mcts {
 
+namespace {
+
+using C = RankConfig;
+
+config::Field<C> TracksField() {
+  auto f = config::MakeField<C>("tracks", config::FieldType::kObject, "", {},
+                                "the evaluation tracks `{seed, count}`, shared by every candidate");
+  f.range_text = "object: Tracks; count 1–" + std::to_string(kMaxTracks) + ", seed < 2^62";
+  f.schema = {{"$ref", "#/components/schemas/Tracks"}};
+  f.get = [](const C& c) { return sim::TracksJson(c.seed0, c.tracks); };
+  f.read = [](C& c, JsonReader& r) -> Status {
+    const nlohmann::json* v = r.Child("tracks");
+    return v ? sim::ReadTracks(*v, c.seed0, c.tracks) : Status{};
+  };
+  return f;
+}
+
+config::Field<C> LadderField() {
+  auto f = config::MakeField<C>("ladder", config::FieldType::kObject, "", {},
+                                "sweep one axis over levels (docs/mcts.md \"Ladders\"); absent: no ladder");
+  f.range_text = "object: LadderRequest";
+  f.schema = {{"$ref", "#/components/schemas/LadderRequest"}};
+  f.get = [](const C& c) { return c.ladder ? ToJson(*c.ladder) : nlohmann::json(); };
+  f.read = [](C& c, JsonReader& r) -> Status {
+    const nlohmann::json* v = r.Child("ladder");
+    if (!v) return {};
+    RA_ASSIGN_OR_RETURN(auto ladder, LadderConfigFromJson(*v));
+    c.ladder = ladder;
+    return {};
+  };
+  return f;
+}
+
+}  // namespace
+
+const config::Table<RankConfig>& RankConfigFields() {
+  static const config::Table<C> table = {
+      config::Nested("env", &C::env, [](const sim::EnvConfig& e) { return sim::ToJson(e); },
+                     [](const nlohmann::json& j, const sim::EnvConfig& b) { return sim::EnvConfigFromJson(j, b); },
+                     "EnvConfig", "the environment every candidate drives"),
+      config::Nested("mcts", &C::mcts, [](const MctsConfig& m) { return ToJson(m); },
+                     [](const nlohmann::json& j, const MctsConfig& b) { return MctsConfigFromJson(j, b); },
+                     "MctsConfig", "the planner that maximises each candidate's reward"),
+      TracksField(),
+      config::Bool("adaptive", &C::adaptive, "successive elimination on paired differences"),
+      config::Integer("adaptive_round", &C::adaptive_round, "episodes", config::In(2, kMaxTracks),
+                      "episodes per candidate per adaptive round"),
+      config::Bool("adaptive_verify", &C::adaptive_verify,
+                   "with `adaptive`: also run the skipped episodes and report whether the fixed-N order is the same"),
+      config::Bool("references", &C::references, "also run the reference policies (hold, pure pursuit) on the same tracks"),
+      LadderField(),
+  };
+  return table;
+}
+
 Status RankConfig::Validate() const {
   if (auto s = env.Validate(); !s) return s;
   if (auto s = mcts.Validate(); !s) return s;
@@ -19,9 +74,7 @@ Status RankConfig::Validate() const {
     return FieldError("tracks.seed", "must be below 2^62 (training seeds live above it)");
   }
   if (threads < 0 || threads > 256) return FieldError("threads", "must be in [0, 256]");
-  if (adaptive_round < 2 || adaptive_round > kMaxTracks) {
-    return FieldError("adaptive_round", "must be in [2, " + std::to_string(kMaxTracks) + "]");
-  }
+  RA_TRY(config::ValidateFields(RankConfigFields(), *this, ""));
   if (adaptive_verify && !adaptive) return FieldError("adaptive_verify", "needs adaptive: true");
   if (ladder) {
     if (auto s = ladder->Validate(); !s) return s;
@@ -39,53 +92,10 @@ Status RankConfig::Validate() const {
   return {};
 }
 
-nlohmann::json ToJson(const RankConfig& c) {
-  // `threads` is left out on purpose: results do not depend on it.
-  nlohmann::json j = {{"env", sim::ToJson(c.env)},
-          {"mcts", ToJson(c.mcts)},
-          {"tracks", sim::TracksJson(c.seed0, c.tracks)},
-          {"adaptive", c.adaptive},
-          {"adaptive_round", c.adaptive_round},
-          {"adaptive_verify", c.adaptive_verify},
-          {"references", c.references}};
-  if (c.ladder) j["ladder"] = ToJson(*c.ladder);
-  return j;
-}
+nlohmann::json ToJson(const RankConfig& c) { return config::ToJson(RankConfigFields(), c); }
 
 Result<RankConfig> RankConfigFromJson(const nlohmann::json& j, const RankConfig& base) {
-  RankConfig c = base;
-  JsonReader r(j, "");
-  if (r.Has("env")) {
-    RA_ASSIGN_OR_RETURN(auto env, sim::EnvConfigFromJson(j.at("env"), c.env));
-    c.env = env;
-  }
-  if (r.Has("mcts")) {
-    RA_ASSIGN_OR_RETURN(auto m, MctsConfigFromJson(j.at("mcts"), c.mcts));
-    c.mcts = m;
-  }
-  if (r.Has("tracks")) {
-    RA_TRY(sim::ReadTracks(j.at("tracks"), c.seed0, c.tracks));
-  }
-  Status s = r.Bool("adaptive", c.adaptive);
-  if (s) s = r.Integer("adaptive_round", c.adaptive_round);
-  if (s) s = r.Bool("adaptive_verify", c.adaptive_verify);
-  if (s) s = r.Bool("references", c.references);
-  RA_TRY(s);
-  if (r.Has("ladder")) {
-    RA_ASSIGN_OR_RETURN(auto ladder, LadderConfigFromJson(j.at("ladder")));
-    c.ladder = ladder;
-  }
-  if (j.is_object()) {
-    for (auto it = j.begin(); it != j.end(); ++it) {
-      const std::string& key = it.key();
-      if (key != "env" && key != "mcts" && key != "tracks" && key != "adaptive" &&
-          key != "adaptive_round" && key != "adaptive_verify" && key != "references" && key != "ladder") {
-        return FieldError(key, "unknown key");
-      }
-    }
-  } else {
-    return FieldError("(root)", "must be an object");
-  }
+  RA_ASSIGN_OR_RETURN(RankConfig c, config::FromJson(RankConfigFields(), j, "", base));
   RA_TRY(c.Validate());
   return c;
 }
