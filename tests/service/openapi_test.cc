@@ -3,11 +3,9 @@
 // schemas of the status they came with (required keys and types, recursively).
 #include <gtest/gtest.h>
 
-#include <yaml-cpp/yaml.h>
-
-#include <charconv>
 #include <set>
 
+#include "tests/service/openapi_spec.h"
 #include "tests/service/test_server.h"
 
 namespace ra::service {
@@ -16,44 +14,7 @@ namespace {
 using nlohmann::json;
 using testing::Json;
 
-// YAML → JSON: quoted scalars stay strings; plain ones become null, bools or numbers
-// when they read as such (YAML 1.2 core schema).
-json Scalar(const YAML::Node& n) {
-  const std::string s = n.Scalar();
-  if (n.Tag() == "!") return s;
-  if (s == "null" || s == "~" || s.empty()) return nullptr;
-  if (s == "true") return true;
-  if (s == "false") return false;
-  long long i = 0;
-  auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), i);
-  if (ec == std::errc() && p == s.data() + s.size()) return i;
-  double d = 0;
-  auto [q, ec2] = std::from_chars(s.data(), s.data() + s.size(), d);
-  if (ec2 == std::errc() && q == s.data() + s.size()) return d;
-  return s;
-}
-
-json ToJson(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Map: {
-      json o = json::object();
-      for (const auto& kv : n) o[kv.first.Scalar()] = ToJson(kv.second);
-      return o;
-    }
-    case YAML::NodeType::Sequence: {
-      json a = json::array();
-      for (const auto& v : n) a.push_back(ToJson(v));
-      return a;
-    }
-    case YAML::NodeType::Scalar: return Scalar(n);
-    default: return nullptr;
-  }
-}
-
-const json& Spec() {
-  static const json spec = ToJson(YAML::LoadFile(std::string(RA_SOURCE_DIR) + "/api_spec/openapi.yaml"));
-  return spec;
-}
+using testing::Spec;
 
 const json& Resolve(const json& node) {
   if (node.is_object() && node.contains("$ref")) {
