@@ -206,21 +206,17 @@ components:
               - {type: string}
               - {$ref: '#/components/schemas/RewardInput'}
         from_job: {type: string, description: "train only: a succeeded rank job; its winner is trained."}
-        env: {type: object, description: Environment config (docs/environment.md); every field optional.}
+        env: {$ref: '#/components/schemas/EnvConfig', description: Environment config (docs/environment.md); every field optional.}
         mcts: {$ref: '#/components/schemas/MctsConfig'}
         ladder: {$ref: '#/components/schemas/LadderRequest'}
-        dqn: {type: object, description: "train: DQN config (docs/dqn.md), e.g. steps, lr, hidden, seed, observe_steering, frame_stack (1-8)."}
-        mpc: {type: object, description: "mpc: mode, horizon, objective, weights, solver options (docs/references.md)."}
+        dqn: {$ref: '#/components/schemas/DqnConfig', description: "train: DQN config (docs/dqn.md)."}
+        mpc: {$ref: '#/components/schemas/MpcConfig', description: "mpc: mode, horizon, objective, weights, solver options (docs/references.md, docs/config.md)."}
         tune: {type: object, description: "tune: budget, algorithm (bobyqa | direct-l)."}
-        tracks:
-          type: object
-          properties:
-            seed: {type: integer, minimum: 0}
-            count: {type: integer, minimum: 1}
-        adaptive: {type: boolean, description: "rank: successive elimination on paired differences."}
-        adaptive_round: {type: integer}
-        adaptive_verify: {type: boolean, description: "rank (with adaptive): also run the skipped episodes and report whether the fixed-N order is the same (result.adaptive.verify)."}
-        references: {type: boolean, description: "rank: also run hold and pure pursuit."}
+        tracks: {$ref: '#/components/schemas/Tracks', description: "Evaluation tracks; the default count and the cap depend on the kind (docs/config.md)."}
+        adaptive: {type: boolean, default: false, description: "rank: successive elimination on paired differences."}
+        adaptive_round: {type: integer, minimum: 2, maximum: 10000, default: 10, description: "rank: episodes per candidate per adaptive round."}
+        adaptive_verify: {type: boolean, default: false, description: "rank (with adaptive): also run the skipped episodes and report whether the fixed-N order is the same (result.adaptive.verify)."}
+        references: {type: boolean, default: true, description: "rank: also run hold and pure pursuit."}
         force: {type: boolean, description: Run again even if an identical job succeeded.}
         notify:
           type: object
@@ -329,28 +325,110 @@ components:
               created_at: {type: string, format: date-time}
               updated_at: {type: string, format: date-time}
               delivered_at: {type: [string, "null"], format: date-time}
+    EnvConfig:
+      type: object
+      additionalProperties: false
+      description: "The lane-keeping environment (docs/environment.md). Every field optional; unknown keys are refused. Generated from the field table in sim/env_config.cc (docs/config.md)."
+      properties:
+        speed: {type: number, exclusiveMinimum: 0, maximum: 100, default: 10.0, description: "constant longitudinal speed v, m/s"}
+        lf: {type: number, exclusiveMinimum: 0, default: 1.2, description: "centre of mass to front axle, m"}
+        lr: {type: number, exclusiveMinimum: 0, default: 1.6, description: "centre of mass to rear axle, m"}
+        dt: {type: number, exclusiveMinimum: 0, default: 0.1, description: "control and integration step, s"}
+        delta_max: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1.5, default: 0.5, description: "steering clamp |δ| ≤ delta_max, rad"}
+        steer_step: {type: number, exclusiveMinimum: 0, default: 0.1, description: "magnitude of the ± steering increment per action, rad"}
+        lane_half_width: {type: number, exclusiveMinimum: 0, default: 1.5, description: "w: the largest allowed |d| of the centre of mass, m"}
+        max_steps: {type: integer, minimum: 1, maximum: 100000, default: 1000, description: "truncation limit, steps"}
+        lookahead: {type: number, exclusiveMinimum: 0, default: 5.0, description: "spacing Δ_look of the 8 lookahead points, m"}
+        kappa_max: {type: number, exclusiveMinimum: 0, default: 0.03333333333333333, description: "largest |curvature| of a segment, 1/m"}
+        segment_min: {type: number, exclusiveMinimum: 0, default: 30.0, description: "shortest constant-curvature segment, m"}
+        segment_max: {type: number, exclusiveMinimum: 0, default: 120.0, description: "longest constant-curvature segment, m; ≥ segment_min"}
+        ramp: {type: number, exclusiveMinimum: 0, default: 20.0, description: "clothoid length for a curvature change of kappa_max, m"}
+        straight_prob: {type: number, minimum: 0, maximum: 1, default: 0.25, description: "probability that a segment is straight"}
+        heading_limit: {type: number, exclusiveMinimum: 0, maximum: 1.4, default: 1.05, description: "|track heading| beyond which the generator turns back, rad"}
+        sample_spacing: {type: number, exclusiveMinimum: 0, maximum: 5, default: 0.5, description: "centerline sample spacing, m"}
+        start_offset_max: {type: number, minimum: 0, default: 0.5, description: "|d₀| bound of the seeded start, m; < lane_half_width"}
+        start_heading_max: {type: number, minimum: 0, default: 0.1, description: "|ψ₀| bound of the seeded start, rad"}
     MctsConfig:
       type: object
-      description: "rank/tune: the UCT planner (docs/mcts.md). Every field optional; unknown keys are refused."
+      additionalProperties: false
+      description: "rank/tune/gate: the UCT planner (docs/mcts.md). Every field optional; unknown keys are refused. Generated from the field table in mcts/mcts_config.cc (docs/config.md); the service caps iterations at 20000."
       properties:
-        iterations: {type: integer, minimum: 1, description: "K, search iterations per decision (default 200; cap 20000)."}
-        c: {type: number, description: "Exploration constant (default 0.7071)."}
-        depth: {type: integer, minimum: 1, description: "H, planning horizon from the decision, steps (default 30)."}
-        gamma: {type: number, description: "Discount (default 0.99)."}
-        seed: {type: integer, minimum: 0, description: "Rollout RNG seed, mixed with each track seed."}
+        iterations: {type: integer, minimum: 1, maximum: 100000, default: 200, description: "K, search iterations per decision."}
+        c: {type: number, minimum: 0, maximum: 1000, default: 0.7071, description: "Exploration constant."}
+        depth: {type: integer, minimum: 1, maximum: 1000, default: 30, description: "H, planning horizon from the decision, steps."}
+        gamma: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.99, description: "Discount."}
+        seed: {type: integer, minimum: 0, default: 0, description: "Rollout RNG seed, mixed with each track seed."}
         normalize: {type: boolean, default: true, description: "Rescale backed-up returns by the tree's running min/max (false is the paper's setting)."}
         reuse: {type: boolean, default: false, description: "Keep the played child's subtree for the next decision (default: a fresh tree per decision)."}
         rollout: {type: string, enum: [random, hold, pure_pursuit, greedy], default: random, description: "The policy that plays out a leaf (random is the paper's)."}
-        budget: {type: string, enum: [iterations, sim_steps]}
-        sim_steps: {type: integer, description: "Simulator steps per decision when budget is sim_steps."}
+        budget: {type: string, enum: [iterations, sim_steps], default: iterations, description: "What bounds a decision's search."}
+        sim_steps: {type: integer, minimum: 1, maximum: 10000000, default: 6000, description: "Simulator steps per decision when budget is sim_steps (checked only then)."}
+    DqnConfig:
+      type: object
+      additionalProperties: false
+      description: "train: the DQN run (docs/dqn.md). Every field optional; unknown keys are refused. Generated from the field table in dqn/dqn_config.cc (docs/config.md); the service caps steps at 2000000."
+      properties:
+        hidden: {type: array, minItems: 1, maxItems: 8, items: {type: integer, minimum: 1, maximum: 1024}, default: [64, 64], description: "hidden layer widths"}
+        observe_steering: {type: boolean, default: false, description: "append the steering angle δ to the 10 observations"}
+        frame_stack: {type: integer, minimum: 1, maximum: 8, default: 1, description: "frames the network sees, oldest first"}
+        lr: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.0005, description: "Adam learning rate"}
+        adam_beta1: {type: number, minimum: 0, maximum: 0.999999, default: 0.9, description: "Adam first-moment decay"}
+        adam_beta2: {type: number, minimum: 0, maximum: 0.999999, default: 0.999, description: "Adam second-moment decay"}
+        adam_eps: {type: number, exclusiveMinimum: 0, maximum: 1, default: 1.0e-08, description: "Adam denominator epsilon"}
+        huber_delta: {type: number, exclusiveMinimum: 0, maximum: 1000000, default: 1.0, description: "TD error where the loss turns from quadratic to linear"}
+        max_grad_norm: {type: number, minimum: 0, maximum: 1000000000, default: 10.0, description: "global gradient L2-norm clip; 0 = off"}
+        gamma: {type: number, minimum: 0, maximum: 0.9999, default: 0.99, description: "discount per step"}
+        double_dqn: {type: boolean, default: false, description: "double-DQN target"}
+        replay_capacity: {type: integer, minimum: 1, maximum: 2000000, default: 100000, description: "uniform replay ring, transitions; × frame_stack ≤ 2000000"}
+        batch_size: {type: integer, minimum: 1, maximum: 4096, default: 64, description: "transitions per update"}
+        learning_starts: {type: integer, minimum: 0, maximum: 5000000, default: 1000, description: "environment steps before the first update"}
+        train_every: {type: integer, minimum: 1, maximum: 1000000, default: 1, description: "environment steps between updates"}
+        target_update_every: {type: integer, minimum: 1, maximum: 5000000, default: 1000, description: "environment steps between target-network syncs"}
+        tau: {type: number, exclusiveMinimum: 0, maximum: 1, default: 1.0, description: "sync blend; 1 = hard copy"}
+        epsilon_start: {type: number, minimum: 0, maximum: 1, default: 1.0, description: "ε at the first step"}
+        epsilon_end: {type: number, minimum: 0, maximum: 1, default: 0.05, description: "ε after the decay"}
+        epsilon_fraction: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.4, description: "fraction of steps over which ε falls linearly"}
+        steps: {type: integer, minimum: 1, maximum: 5000000, default: 200000, description: "environment steps of training"}
+        seed: {type: integer, minimum: 0, default: 0, description: "everything random derives from it"}
+        curve_every: {type: integer, minimum: 1, maximum: 1000000, default: 1000, description: "updates per loss / mean-Q / ε curve point"}
+        env: {$ref: '#/components/schemas/EnvConfig', description: "the training environment (errors name env.<field>)"}
+    MpcConfig:
+      type: object
+      additionalProperties: false
+      description: "mpc: the MPC reference (docs/references.md). Every field optional; unknown keys are refused. Generated from the field table in baselines/mpc_config.cc (docs/config.md)."
+      properties:
+        mode: {type: string, enum: [full, receding], default: full, description: "full: one NLP over the episode; receding: a horizon-H NLP every step"}
+        horizon: {type: integer, minimum: 1, maximum: 500, default: 40, description: "H, steps (receding only)"}
+        objective: {type: string, enum: [tracking, reward], default: tracking, description: "tracking, or maximise the first reward (smoothed)"}
+        w_d: {type: number, minimum: 0, maximum: 1000000, default: 1.0, description: "tracking weight on d², 1/m²"}
+        w_psi: {type: number, minimum: 0, maximum: 1000000, default: 1.0, description: "tracking weight on ψ², 1/rad²"}
+        w_ddelta: {type: number, minimum: 0, maximum: 1000000, default: 0.0, description: "weight on Δδ², 1/rad²"}
+        reward_scale: {type: number, minimum: 1.0e-06, maximum: 1000000, default: 1.0, description: "reward objective: minimise −scale·Σ r"}
+        smooth_epsilon: {type: number, minimum: 1.0e-09, maximum: 1, default: 0.05, description: "smoothing of abs/min/max/clamp/sign"}
+        lane_margin: {type: number, minimum: 0, maximum: 1, default: 0.01, description: "kept from the lane edge by the NLP, m"}
+        quantize: {type: boolean, default: false, description: "receding: drive the nearest discrete action"}
+        max_iterations: {type: integer, minimum: 1, maximum: 10000, default: 3000, description: "Ipopt max_iter per NLP"}
+        time_limit_s: {type: number, minimum: 0.001, maximum: 600, default: 60.0, description: "per NLP, CPU and wall clock, s"}
+        tolerance: {type: number, minimum: 1.0e-12, maximum: 0.01, default: 1.0e-08, description: "Ipopt tol"}
+        exact_hessian: {type: boolean, default: true, description: "false: L-BFGS"}
+        anchor_rounds: {type: integer, minimum: 0, maximum: 10, default: 3, description: "re-solves after re-anchoring the lane model (full)"}
+        anchor_tolerance: {type: number, minimum: 0.1, maximum: 10, default: 1.0, description: "drift from the anchor before a re-solve, m"}
+    Tracks:
+      type: object
+      additionalProperties: false
+      description: "The tracks seed … seed + count − 1 (sim/tracks_json.cc). The default count and the cap depend on the kind (rank 100, gate 20, tune 5 from seed 1000000, mpc 1; docs/config.md)."
+      properties:
+        seed: {type: integer, minimum: 0, default: 0, description: "first track seed"}
+        count: {type: integer, minimum: 1, default: 100, description: "number of tracks"}
     LadderRequest:
       type: object
+      additionalProperties: false
       required: [axis, levels]
       description: |
         rank: sweep one axis over levels; every level ranks on the same tracks. levels: 2..8
         values, strictly increasing for speed (m/s, > 0) and iterations (integers, each under
         the iterations cap), strictly decreasing for lane_half_width (m, > 0). Errors name
-        `ladder.axis` / `ladder.levels`.
+        `ladder.axis` / `ladder.levels`. Generated from mcts/ladder_config.cc (docs/config.md).
       properties:
         axis: {type: string, enum: [speed, iterations, lane_half_width]}
         levels: {type: array, minItems: 2, maxItems: 8, items: {type: number}}
