@@ -226,7 +226,8 @@ std::string MarkdownTable(const Table<C>& table, const C& defaults = {}) {
     }
     if (range.empty()) range = BoundsText(f.bounds, f.type == FieldType::kInteger);
     const nlohmann::json d = f.get(defaults);
-    std::string def = d.is_null() || f.required ? "–" : "`" + d.dump() + "`";
+    // A nested config's defaults are in its own table, not repeated as a JSON blob here.
+    std::string def = d.is_null() || d.is_object() || f.required ? "–" : "`" + d.dump() + "`";
     std::string doc = f.doc;
     if (f.required) doc = "required; " + doc;
     out += "| `" + f.name + "` | " + std::string(TypeName(f.type)) + " | " + def + " | " +

@@ -175,22 +175,14 @@ class Checker {
       case NodeKind::kUnary: {
         const bool is_not = n.op == Tok::kBang;
         const Type want = is_not ? Type::kBool : Type::kNumber;
-        if (Status s = Expect(n.children[0], want, "after unary " + OpText(n.op)); !s) {
-          return std::unexpected(s.error());
-        }
+        RA_TRY(Expect(n.children[0], want, "after unary " + OpText(n.op)));
         return want;
       }
       case NodeKind::kBinary: return CheckBinary(n);
       case NodeKind::kTernary: {
-        if (Status s = Expect(n.children[0], Type::kBool, "as the condition of '?:'"); !s) {
-          return std::unexpected(s.error());
-        }
-        if (Status s = Expect(n.children[1], Type::kNumber, "after '?' (both arms of '?:' are numbers)"); !s) {
-          return std::unexpected(s.error());
-        }
-        if (Status s = Expect(n.children[2], Type::kNumber, "after ':' (both arms of '?:' are numbers)"); !s) {
-          return std::unexpected(s.error());
-        }
+        RA_TRY(Expect(n.children[0], Type::kBool, "as the condition of '?:'"));
+        RA_TRY(Expect(n.children[1], Type::kNumber, "after '?' (both arms of '?:' are numbers)"));
+        RA_TRY(Expect(n.children[2], Type::kNumber, "after ':' (both arms of '?:' are numbers)"));
         return Type::kNumber;
       }
     }
@@ -203,11 +195,8 @@ class Checker {
       case Tok::kAndAnd:
       case Tok::kOrOr:
         for (int k = 0; k < 2; ++k) {
-          if (Status s = Expect(n.children[static_cast<std::size_t>(k)], Type::kBool,
-                                (k == 0 ? "left of " : "right of ") + op);
-              !s) {
-            return std::unexpected(s.error());
-          }
+          RA_TRY(Expect(n.children[static_cast<std::size_t>(k)], Type::kBool,
+                        (k == 0 ? "left of " : "right of ") + op));
         }
         return Type::kBool;
       case Tok::kEq:
@@ -229,11 +218,8 @@ class Checker {
         const bool comparison = n.op == Tok::kLt || n.op == Tok::kLe || n.op == Tok::kGt ||
                                 n.op == Tok::kGe;
         for (int k = 0; k < 2; ++k) {
-          if (Status s = Expect(n.children[static_cast<std::size_t>(k)], Type::kNumber,
-                                (k == 0 ? "left of " : "right of ") + op);
-              !s) {
-            return std::unexpected(s.error());
-          }
+          RA_TRY(Expect(n.children[static_cast<std::size_t>(k)], Type::kNumber,
+                        (k == 0 ? "left of " : "right of ") + op));
         }
         return comparison ? Type::kBool : Type::kNumber;
       }
@@ -311,11 +297,7 @@ class Checker {
     while (Builtins()[static_cast<std::size_t>(builtin_index)].name != fn->name) ++builtin_index;
     out_.bindings[static_cast<std::size_t>(i)] = {Binding::Kind::kFunction, builtin_index};
     for (std::size_t k = 0; k < n.children.size(); ++k) {
-      if (Status s = Expect(n.children[k], Type::kNumber,
-                            "as argument " + std::to_string(k + 1) + " of " + n.name + "()");
-          !s) {
-        return std::unexpected(s.error());
-      }
+      RA_TRY(Expect(n.children[k], Type::kNumber, "as argument " + std::to_string(k + 1) + " of " + n.name + "()"));
     }
     return Type::kNumber;
   }

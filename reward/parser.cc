@@ -71,33 +71,23 @@ class Parser {
     RA_ASSIGN_OR_RETURN(auto name, Expect(Tok::kIdent, "after 'param'"));
     p.name = std::string(name.text);
     p.name_span = name.span;
-    if (auto eq = Expect(Tok::kAssign, "after the parameter name"); !eq) {
-      return std::unexpected(eq.error());
-    }
+    RA_TRY(Expect(Tok::kAssign, "after the parameter name"));
     p.value_span = Peek().span;
     RA_ASSIGN_OR_RETURN(auto value, ParseSignedNumber("as the value of parameter '" + p.name + "'"));
     p.value = value;
     if (Peek().kind == Tok::kIn) {
       Take();
       p.range_span = Peek().span;
-      if (auto lb = Expect(Tok::kLBracket, "to open the range after 'in'"); !lb) {
-        return std::unexpected(lb.error());
-      }
+      RA_TRY(Expect(Tok::kLBracket, "to open the range after 'in'"));
       RA_ASSIGN_OR_RETURN(auto lo, ParseSignedNumber("as the lower bound of the range"));
-      if (auto c = Expect(Tok::kComma, "between the range bounds"); !c) {
-        return std::unexpected(c.error());
-      }
+      RA_TRY(Expect(Tok::kComma, "between the range bounds"));
       RA_ASSIGN_OR_RETURN(auto hi, ParseSignedNumber("as the upper bound of the range"));
-      if (auto rb = Expect(Tok::kRBracket, "to close the range"); !rb) {
-        return std::unexpected(rb.error());
-      }
+      RA_TRY(Expect(Tok::kRBracket, "to close the range"));
       p.has_range = true;
       p.lo = lo;
       p.hi = hi;
     }
-    if (auto semi = Expect(Tok::kSemicolon, "after the parameter declaration"); !semi) {
-      return std::unexpected(semi.error());
-    }
+    RA_TRY(Expect(Tok::kSemicolon, "after the parameter declaration"));
     spec_.statements.push_back({Statement::Kind::kParam, static_cast<int>(spec_.params.size())});
     spec_.params.push_back(std::move(p));
     return {};
@@ -123,14 +113,10 @@ class Parser {
     RA_ASSIGN_OR_RETURN(auto name, Expect(Tok::kIdent, "after 'let'"));
     l.name = std::string(name.text);
     l.name_span = name.span;
-    if (auto eq = Expect(Tok::kAssign, "after the name of let '" + l.name + "'"); !eq) {
-      return std::unexpected(eq.error());
-    }
+    RA_TRY(Expect(Tok::kAssign, "after the name of let '" + l.name + "'"));
     RA_ASSIGN_OR_RETURN(auto root, ParseRootExpr());
     l.expr = root;
-    if (auto semi = Expect(Tok::kSemicolon, "after the definition of '" + l.name + "'"); !semi) {
-      return std::unexpected(semi.error());
-    }
+    RA_TRY(Expect(Tok::kSemicolon, "after the definition of '" + l.name + "'"));
     spec_.statements.push_back({Statement::Kind::kLet, static_cast<int>(spec_.lets.size())});
     spec_.lets.push_back(std::move(l));
     return {};
@@ -193,9 +179,7 @@ class Parser {
     const Token& q = Take();
     auto then_e = ParseExpr();
     if (!then_e) return then_e;
-    if (auto c = Expect(Tok::kColon, "in the conditional 'c ? a : b'"); !c) {
-      return std::unexpected(c.error());
-    }
+    RA_TRY(Expect(Tok::kColon, "in the conditional 'c ? a : b'"));
     auto else_e = ParseExpr();
     if (!else_e) return else_e;
     Node n;
@@ -319,9 +303,7 @@ class Parser {
         Take();
       }
     }
-    if (auto r = Expect(Tok::kRParen, "to close the arguments of '" + n.name + "('"); !r) {
-      return std::unexpected(r.error());
-    }
+    RA_TRY(Expect(Tok::kRParen, "to close the arguments of '" + n.name + "('"));
     return AddNode(std::move(n));
   }
 

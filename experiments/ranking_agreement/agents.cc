@@ -24,7 +24,7 @@ Result<DqnVariant> VariantByName(const std::string& name, const dqn::DqnConfig& 
     v.label.pop_back();
     v.label += ", " + std::to_string(v.config.frame_stack) + " frames)";
   }
-  if (auto s = v.config.Validate(); !s) return std::unexpected(s.error());
+  RA_TRY(v.config.Validate());
   return v;
 }
 

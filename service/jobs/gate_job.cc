@@ -24,13 +24,9 @@ class GateKind final : public JobKind {
     RA_ASSIGN_OR_RETURN(auto config, gate::GateConfigFromJson(WithoutGenericKeys(request)));
     const mcts::RankConfig& rc = config.rank;
     RA_TRY(CapAt(rc.tracks, limits.max_tracks, "tracks.count"));
-    if (auto s = CapAt(rc.mcts.iterations, limits.max_iterations, "mcts.iterations"); !s) {
-      return std::unexpected(s.error());
-    }
+    RA_TRY(CapAt(rc.mcts.iterations, limits.max_iterations, "mcts.iterations"));
     RA_TRY(CapAt(rc.mcts.depth, limits.max_rollout_depth, "mcts.depth"));
-    if (auto s = CapAt(rc.env.max_steps, limits.max_episode_steps, "env.max_steps"); !s) {
-      return std::unexpected(s.error());
-    }
+    RA_TRY(CapAt(rc.env.max_steps, limits.max_episode_steps, "env.max_steps"));
     // The MPC bound solves one NLP per track: the mpc kind's cap applies.
     if (config.rules.min_mpc_fraction) {
       RA_TRY(CapAt(rc.tracks, kMaxMpcGateTracks, "tracks.count"));

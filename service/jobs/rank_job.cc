@@ -82,20 +82,14 @@ class RankKind final : public JobKind {
   Result<nlohmann::json> Normalize(const nlohmann::json& request, const JobLimits& limits) const override {
     RA_ASSIGN_OR_RETURN(auto config, mcts::RankConfigFromJson(WithoutGenericKeys(request)));
     RA_TRY(CapAt(config.tracks, limits.max_tracks, "tracks.count"));
-    if (auto s = CapAt(config.mcts.iterations, limits.max_iterations, "mcts.iterations"); !s) {
-      return std::unexpected(s.error());
-    }
+    RA_TRY(CapAt(config.mcts.iterations, limits.max_iterations, "mcts.iterations"));
     RA_TRY(CapAt(config.mcts.depth, limits.max_rollout_depth, "mcts.depth"));
     if (config.ladder && config.ladder->axis == mcts::LadderAxis::kIterations) {
       for (double level : config.ladder->levels) {
-        if (auto s = CapAt(static_cast<int>(level), limits.max_iterations, "ladder.levels"); !s) {
-          return std::unexpected(s.error());
-        }
+        RA_TRY(CapAt(static_cast<int>(level), limits.max_iterations, "ladder.levels"));
       }
     }
-    if (auto s = CapAt(config.env.max_steps, limits.max_episode_steps, "env.max_steps"); !s) {
-      return std::unexpected(s.error());
-    }
+    RA_TRY(CapAt(config.env.max_steps, limits.max_episode_steps, "env.max_steps"));
     const int candidates = static_cast<int>(request.at("rewards").size());
     RA_TRY(CheckRankWork(config, candidates, limits));
     return mcts::ToJson(config);

@@ -72,9 +72,7 @@ class TrainKind final : public JobKind {
     RA_TRY(CapAt(c.tracks, limits.max_tracks, "tracks.count"));
     RA_TRY(CapAt(c.dqn.steps, limits.max_train_steps, "dqn.steps"));
     RA_TRY(CapAt(c.env.max_steps, limits.max_episode_steps, "env.max_steps"));
-    if (auto s = CapAt(c.dqn.env.max_steps, limits.max_episode_steps, "dqn.env.max_steps"); !s) {
-      return std::unexpected(s.error());
-    }
+    RA_TRY(CapAt(c.dqn.env.max_steps, limits.max_episode_steps, "dqn.env.max_steps"));
     RA_TRY(CheckEnvSense(c.env, "env", limits));
     RA_TRY(CheckDqnWork(c.dqn, c.tracks, c.env.max_steps, limits));
     return ToJson(c);

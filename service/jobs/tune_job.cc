@@ -44,12 +44,8 @@ class TuneKind final : public JobKind {
     RA_ASSIGN_OR_RETURN(auto c, ReadConfig(request));
     RA_TRY(CapAt(c.budget, limits.max_tune_evaluations, "tune.budget"));
     RA_TRY(CapAt(c.rank.tracks, limits.max_tracks, "tracks.count"));
-    if (auto s = CapAt(c.rank.mcts.iterations, limits.max_iterations, "mcts.iterations"); !s) {
-      return std::unexpected(s.error());
-    }
-    if (auto s = CapAt(c.rank.env.max_steps, limits.max_episode_steps, "env.max_steps"); !s) {
-      return std::unexpected(s.error());
-    }
+    RA_TRY(CapAt(c.rank.mcts.iterations, limits.max_iterations, "mcts.iterations"));
+    RA_TRY(CapAt(c.rank.env.max_steps, limits.max_episode_steps, "env.max_steps"));
     RA_TRY(CheckRankWork(c.rank, 1, limits, c.budget, "tune.budget"));
     nlohmann::json out = mcts::ToJson(c.rank);
     out["tune"] = {{"budget", c.budget}, {"algorithm", std::string(solvers::BoxAlgorithmName(c.algorithm))}};

@@ -131,13 +131,8 @@ CREATE INDEX tasks_lease ON tasks (state, lease_expires_ms);
 }};
 
 Result<int> CurrentVersion(sqlite::Connection& conn) {
-  if (auto s = conn.Exec("CREATE TABLE IF NOT EXISTS schema_migrations ("
-                         " version INTEGER PRIMARY KEY,"
-                         " description TEXT NOT NULL,"
-                         " applied_at TEXT NOT NULL)");
-      !s) {
-    return std::unexpected(s.error());
-  }
+  RA_TRY(conn.Exec("CREATE TABLE IF NOT EXISTS schema_migrations ("
+                   " version INTEGER PRIMARY KEY, description TEXT NOT NULL, applied_at TEXT NOT NULL)"));
   RA_ASSIGN_OR_RETURN(auto stmt, conn.Prepare("SELECT COALESCE(MAX(version), 0) FROM schema_migrations"));
   RA_TRY(stmt->Step());
   const int version = static_cast<int>(stmt->Int(0));

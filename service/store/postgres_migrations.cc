@@ -143,15 +143,10 @@ Result<int> ApplyPostgresMigrations(pg::Connection& conn) {
                      "the PostgreSQL migrations do not reach the SQLite schema version");
   }
   pg::Transaction tx(conn);
-  if (auto s = tx.Begin(); !s) return std::unexpected(s.error());
-  if (auto r = conn.Exec("SELECT pg_advisory_xact_lock($1)", {pg::Int(kMigrationLock)}); !r) {
-    return std::unexpected(r.error());
-  }
-  if (auto s = conn.Script("CREATE TABLE IF NOT EXISTS schema_migrations ("
-                           " version INTEGER PRIMARY KEY, description TEXT NOT NULL, applied_at TEXT NOT NULL)");
-      !s) {
-    return std::unexpected(s.error());
-  }
+  RA_TRY(tx.Begin());
+  RA_TRY(conn.Exec("SELECT pg_advisory_xact_lock($1)", {pg::Int(kMigrationLock)}));
+  RA_TRY(conn.Script("CREATE TABLE IF NOT EXISTS schema_migrations ("
+                     " version INTEGER PRIMARY KEY, description TEXT NOT NULL, applied_at TEXT NOT NULL)"));
   auto current = conn.Exec("SELECT COALESCE(MAX(version), 0) FROM schema_migrations");
   if (!current) return std::unexpected(current.error());
   const int version = static_cast<int>(current->Int(0, 0));
@@ -172,7 +167,7 @@ Result<int> ApplyPostgresMigrations(pg::Connection& conn) {
                           pg::Text(NowRfc3339())});
     if (!ins) return std::unexpected(ins.error());
   }
-  if (auto s = tx.Commit(); !s) return std::unexpected(s.error());
+  RA_TRY(tx.Commit());
   return LatestSchemaVersion();
 }
 

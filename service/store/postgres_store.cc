@@ -45,11 +45,6 @@ constexpr std::int64_t kInsertJobLock = 0x7261'6a6f'6273;
   auto var = (expr);                                  \
   if (!var) return std::unexpected(var.error())
 
-#define RA_PG_CHECK(expr)                                            \
-  do {                                                               \
-    if (auto _s = (expr); !_s) return std::unexpected(_s.error());   \
-  } while (0)
-
 JobRecord ReadJob(const Rows& r, int i) {
   JobRecord j;
   j.seq = r.Int(i, 0);
@@ -126,7 +121,7 @@ class PostgresStore final : public Store {
 
   Status Ping() override {
     return Run([](Connection& c) -> Status {
-      RA_PG_CHECK(c.Exec("SELECT 1"));
+      RA_TRY(c.Exec("SELECT 1"));
       return {};
     });
   }
@@ -181,7 +176,7 @@ class PostgresStore final : public Store {
   Status DeleteReward(std::string_view id) override {
     return Run([&](Connection& c) -> Status {
       Transaction tx(c);
-      RA_PG_CHECK(tx.Begin());
+      RA_TRY(tx.Begin());
       RA_PG_TRY(q, c.Exec("SELECT j.id FROM job_rewards jr JOIN jobs j ON j.id = jr.job_id"
                           " WHERE jr.reward_id = $1 AND j.state IN ('queued', 'running') LIMIT 1",
                           {Text(id)}));
@@ -198,8 +193,8 @@ class PostgresStore final : public Store {
   Result<JobRecord> InsertJob(const NewJob& job, int max_queued) override {
     return Run([&](Connection& c) -> Result<JobRecord> {
       Transaction tx(c);
-      RA_PG_CHECK(tx.Begin());
-      RA_PG_CHECK(c.Exec("SELECT pg_advisory_xact_lock($1::BIGINT)", {Int(kInsertJobLock)}));
+      RA_TRY(tx.Begin());
+      RA_TRY(c.Exec("SELECT pg_advisory_xact_lock($1::BIGINT)", {Int(kInsertJobLock)}));
       RA_PG_TRY(count, c.Exec("SELECT COUNT(*) FROM jobs WHERE state = 'queued'"));
       const std::int64_t queued = count->Int(0, 0);
       if (queued >= max_queued) {
@@ -207,16 +202,16 @@ class PostgresStore final : public Store {
                          "the job queue is full (" + std::to_string(queued) + " queued); retry later");
       }
       const std::string now = NowRfc3339();
-      RA_PG_CHECK(c.Exec("INSERT INTO jobs (id, kind, state, config, config_hash, created_at, updated_at)"
+      RA_TRY(c.Exec("INSERT INTO jobs (id, kind, state, config, config_hash, created_at, updated_at)"
                          " VALUES ($1, $2, 'queued', $3, $4, $5, $5)",
                          {Text(job.id), Text(job.kind), Text(job.config_json), Text(job.config_hash), Text(now)}));
       for (const std::string& rid : job.reward_ids) {
-        RA_PG_CHECK(c.Exec("INSERT INTO job_rewards (job_id, reward_id) VALUES ($1, $2)"
+        RA_TRY(c.Exec("INSERT INTO job_rewards (job_id, reward_id) VALUES ($1, $2)"
                            " ON CONFLICT (job_id, reward_id) DO NOTHING",
                            {Text(job.id), Text(rid)}));
       }
       RA_PG_TRY(rec, SelectJob(c, job.id));
-      RA_PG_CHECK(tx.Commit());
+      RA_TRY(tx.Commit());
       return *rec;
     });
   }
@@ -298,12 +293,12 @@ class PostgresStore final : public Store {
                                                    int max_attempts) override {
     return Run([&](Connection& c) -> Result<std::optional<AbandonedJob>> {
       Transaction tx(c);
-      RA_PG_CHECK(tx.Begin());
+      RA_TRY(tx.Begin());
       RA_PG_TRY(q, c.Exec("SELECT id FROM jobs WHERE state = 'running' AND lease_owner = $1 LIMIT 1 FOR UPDATE",
                           {Text(owner)}));
       if (q->Count() == 0) return std::optional<AbandonedJob>();
       RA_PG_TRY(out, Abandon(c, q->Text(0, 0), cause, max_attempts));
-      RA_PG_CHECK(tx.Commit());
+      RA_TRY(tx.Commit());
       return std::optional<AbandonedJob>(std::move(*out));
     });
   }
@@ -311,7 +306,7 @@ class PostgresStore final : public Store {
   Result<std::vector<AbandonedJob>> ExpireLeases(int max_attempts) override {
     return Run([&](Connection& c) -> Result<std::vector<AbandonedJob>> {
       Transaction tx(c);
-      RA_PG_CHECK(tx.Begin());
+      RA_TRY(tx.Begin());
       // SKIP LOCKED: several reapers (servers, workers) share the sweep without waiting.
       RA_PG_TRY(q, c.Exec(std::string("SELECT id FROM jobs WHERE state = 'running' AND lease_expires_ms IS NOT NULL"
                                       " AND lease_expires_ms < ") +
@@ -321,7 +316,7 @@ class PostgresStore final : public Store {
         RA_PG_TRY(a, Abandon(c, q->Text(i, 0), "its worker stopped renewing its lease (no heartbeat)", max_attempts));
         out.push_back(std::move(*a));
       }
-      RA_PG_CHECK(tx.Commit());
+      RA_TRY(tx.Commit());
       return out;
     });
   }
@@ -339,7 +334,7 @@ class PostgresStore final : public Store {
   Status FinishJob(std::string_view id, const JobOutcome& out) override {
     return Run([&](Connection& c) -> Status {
       Transaction tx(c);
-      RA_PG_CHECK(tx.Begin());
+      RA_TRY(tx.Begin());
       const std::string now = NowRfc3339();
       RA_PG_TRY(u, c.Exec("UPDATE jobs SET state = $1, result = $2, error = $3, eta_s = NULL,"
                           " progress = CASE WHEN $1 = 'succeeded' THEN 1 ELSE progress END,"
@@ -351,20 +346,20 @@ class PostgresStore final : public Store {
         return MakeError(ErrorKind::kConflict, "job_not_running", "job '" + std::string(id) + "' is not running");
       }
       for (const ArtifactRecord& a : out.artifacts) {
-        RA_PG_CHECK(c.Exec("INSERT INTO artifacts (id, job_id, name, kind, content_type, size, data, created_at)"
+        RA_TRY(c.Exec("INSERT INTO artifacts (id, job_id, name, kind, content_type, size, data, created_at)"
                            " VALUES ($1, $2, $3, $4, $5, $6::BIGINT, $7::BYTEA, $8)",
                            {Text(a.id.empty() ? NewId("art") : a.id), Text(id), Text(a.name), Text(a.kind),
                             Text(a.content_type), Int(static_cast<std::int64_t>(a.data.size())), pg::Bytes(a.data),
                             Text(now)}));
       }
-      RA_PG_CHECK(c.Exec("DELETE FROM tasks WHERE job_id = $1", {Text(id)}));  // merged into the result now
+      RA_TRY(c.Exec("DELETE FROM tasks WHERE job_id = $1", {Text(id)}));  // merged into the result now
       return tx.Commit();
     });
   }
 
   Status RequeueJob(std::string_view id) override {
     return Run([&](Connection& c) -> Status {
-      RA_PG_CHECK(c.Exec("UPDATE jobs SET state = 'queued', progress = 0, eta_s = NULL, started_at = NULL,"
+      RA_TRY(c.Exec("UPDATE jobs SET state = 'queued', progress = 0, eta_s = NULL, started_at = NULL,"
                          " lease_owner = NULL, lease_expires_ms = NULL, updated_at = $1"
                          " WHERE id = $2 AND state = 'running'",
                          {Text(NowRfc3339()), Text(id)}));
@@ -375,11 +370,11 @@ class PostgresStore final : public Store {
   Result<int> RecoverAbandoned(int max_attempts) override {
     return Run([&](Connection& c) -> Result<int> {
       Transaction tx(c);
-      RA_PG_CHECK(tx.Begin());
+      RA_TRY(tx.Begin());
       const std::string now = NowRfc3339();
       const std::string orphaned = std::string(" state = 'running' AND (lease_expires_ms IS NULL OR lease_expires_ms < ") +
                                    pg::kNowMs + ")";
-      RA_PG_CHECK(c.Exec("UPDATE jobs SET state = 'cancelled', eta_s = NULL, finished_at = $1, updated_at = $1,"
+      RA_TRY(c.Exec("UPDATE jobs SET state = 'cancelled', eta_s = NULL, finished_at = $1, updated_at = $1,"
                          " error = '{\"code\":\"cancelled\",\"message\":\"cancelled before a restart\"}'"
                          " WHERE cancel_requested = 1 AND" + orphaned,
                          {Text(now)}));
@@ -389,7 +384,7 @@ class PostgresStore final : public Store {
         RA_PG_TRY(a, Abandon(c, q->Text(i, 0), "the server stopped while it ran", max_attempts));
         if (a->state == JobState::kQueued) ++n;
       }
-      RA_PG_CHECK(tx.Commit());
+      RA_TRY(tx.Commit());
       return n;
     });
   }
@@ -397,7 +392,7 @@ class PostgresStore final : public Store {
   Result<CancelOutcome> CancelJob(std::string_view id) override {
     return Run([&](Connection& c) -> Result<CancelOutcome> {
       Transaction tx(c);
-      RA_PG_CHECK(tx.Begin());
+      RA_TRY(tx.Begin());
       RA_PG_TRY(job, SelectJob(c, id, true));
       const std::string now = NowRfc3339();
       CancelOutcome outcome;
@@ -405,16 +400,16 @@ class PostgresStore final : public Store {
         return MakeError(ErrorKind::kConflict, "job_finished",
                          "job '" + std::string(id) + "' already " + std::string(JobStateName(job->state)));
       } else if (job->state == JobState::kQueued) {
-        RA_PG_CHECK(c.Exec("UPDATE jobs SET state = 'cancelled', finished_at = $1, updated_at = $1,"
+        RA_TRY(c.Exec("UPDATE jobs SET state = 'cancelled', finished_at = $1, updated_at = $1,"
                            " error = '{\"code\":\"cancelled\",\"message\":\"cancelled while queued\"}'"
                            " WHERE id = $2 AND state = 'queued'",
                            {Text(now), Text(id)}));
         outcome = CancelOutcome::kCancelled;
       } else {
-        RA_PG_CHECK(c.Exec("UPDATE jobs SET cancel_requested = 1, updated_at = $1 WHERE id = $2", {Text(now), Text(id)}));
+        RA_TRY(c.Exec("UPDATE jobs SET cancel_requested = 1, updated_at = $1 WHERE id = $2", {Text(now), Text(id)}));
         outcome = CancelOutcome::kRequested;
       }
-      RA_PG_CHECK(tx.Commit());
+      RA_TRY(tx.Commit());
       return outcome;
     });
   }

@@ -119,9 +119,8 @@ class SqliteStore final : public Store {
     {
       RA_TRY_STMT(q, *c, std::string("SELECT ") + kRewardColumns + " FROM rewards WHERE name = ?");
       q.Bind(1, reward.name);
-      auto row = q.Step();
-      if (!row) return std::unexpected(row.error());
-      if (*row) {
+      RA_ASSIGN_OR_RETURN(const bool row, q.Step());
+      if (row) {
         RewardRecord existing = ReadReward(q);
         q.Reset();
         if (existing.source == reward.source && existing.params_json == reward.params_json) {
@@ -151,9 +150,8 @@ class SqliteStore final : public Store {
     auto c = pool_->Reader();
     RA_TRY_STMT(q, *c, std::string("SELECT ") + kRewardColumns + " FROM rewards WHERE id = ?");
     q.Bind(1, id);
-    auto row = q.Step();
-    if (!row) return std::unexpected(row.error());
-    if (!*row) return NotFound("reward", id);
+    RA_ASSIGN_OR_RETURN(const bool row, q.Step());
+    if (!row) return NotFound("reward", id);
     RewardRecord r = ReadReward(q);
     q.Reset();
     return r;
@@ -166,9 +164,8 @@ class SqliteStore final : public Store {
     q.Bind(1, after_seq).Bind(2, std::int64_t{limit} + 1);
     RewardPage page;
     for (;;) {
-      auto row = q.Step();
-      if (!row) return std::unexpected(row.error());
-      if (!*row) break;
+      RA_ASSIGN_OR_RETURN(const bool row, q.Step());
+      if (!row) break;
       page.rewards.push_back(ReadReward(q));
     }
     page.next_after_seq = TrimPage(page.rewards, limit);
@@ -184,9 +181,8 @@ class SqliteStore final : public Store {
                   "SELECT j.id FROM job_rewards jr JOIN jobs j ON j.id = jr.job_id "
                   "WHERE jr.reward_id = ? AND j.state IN ('queued', 'running') LIMIT 1");
       q.Bind(1, id);
-      auto row = q.Step();
-      if (!row) return std::unexpected(row.error());
-      if (*row) {
+      RA_ASSIGN_OR_RETURN(const bool row, q.Step());
+      if (row) {
         const std::string job = q.Text(0);
         q.Reset();
         return MakeError(ErrorKind::kConflict, "reward_in_use",
@@ -207,8 +203,7 @@ class SqliteStore final : public Store {
     RA_TRY(tx.Begin());
     {
       RA_TRY_STMT(count, *c, "SELECT COUNT(*) FROM jobs WHERE state = 'queued'");
-      auto row = count.Step();
-      if (!row) return std::unexpected(row.error());
+      RA_ASSIGN_OR_RETURN(const bool row, count.Step());
       const std::int64_t queued = count.Int(0);
       count.Reset();
       if (queued >= max_queued) {
@@ -247,9 +242,8 @@ class SqliteStore final : public Store {
                            " ORDER BY seq DESC");
     q.Bind(1, hash).Bind(2, kind);
     for (;;) {
-      auto row = q.Step();
-      if (!row) return std::unexpected(row.error());
-      if (!*row) return std::optional<JobRecord>();
+      RA_ASSIGN_OR_RETURN(const bool row, q.Step());
+      if (!row) return std::optional<JobRecord>();
       JobRecord j = ReadJob(q);
       if (j.config_json == config_json) {
         q.Reset();
@@ -277,9 +271,8 @@ class SqliteStore final : public Store {
     q.Bind(i++, std::int64_t{f.limit} + 1);
     JobPage page;
     for (;;) {
-      auto row = q.Step();
-      if (!row) return std::unexpected(row.error());
-      if (!*row) break;
+      RA_ASSIGN_OR_RETURN(const bool row, q.Step());
+      if (!row) break;
       page.jobs.push_back(ReadJob(q));
     }
     page.next_before_seq = TrimPage(page.jobs, f.limit);
@@ -306,9 +299,8 @@ class SqliteStore final : public Store {
     } else {
       q.BindOptional(4, std::nullopt);
     }
-    auto row = q.Step();
-    if (!row) return std::unexpected(row.error());
-    if (!*row) return std::optional<JobRecord>();
+    RA_ASSIGN_OR_RETURN(const bool row, q.Step());
+    if (!row) return std::optional<JobRecord>();
     JobRecord j = ReadJob(q);
     RA_TRY(q.Run());  // finish the statement so the write commits
     return std::optional<JobRecord>(std::move(j));
@@ -320,12 +312,11 @@ class SqliteStore final : public Store {
                 "UPDATE jobs SET lease_expires_ms = ? WHERE id = ? AND state = 'running' AND lease_owner = ? "
                 "RETURNING cancel_requested");
     q.Bind(1, LeaseUntil(lease_s)).Bind(2, id).Bind(3, owner);
-    auto row = q.Step();
-    if (!row) return std::unexpected(row.error());
+    RA_ASSIGN_OR_RETURN(const bool row, q.Step());
     LeaseStatus out;
-    out.held = *row;
-    out.cancel_requested = *row && q.Int(0) != 0;
-    if (*row) RA_TRY(q.Run());
+    out.held = row;
+    out.cancel_requested = row && q.Int(0) != 0;
+    if (row) RA_TRY(q.Run());
     return out;
   }
 
@@ -338,9 +329,8 @@ class SqliteStore final : public Store {
     {
       RA_TRY_STMT(q, *c, "SELECT id FROM jobs WHERE state = 'running' AND lease_owner = ? LIMIT 1");
       q.Bind(1, owner);
-      auto row = q.Step();
-      if (!row) return std::unexpected(row.error());
-      if (!*row) return std::optional<AbandonedJob>();
+      RA_ASSIGN_OR_RETURN(const bool row, q.Step());
+      if (!row) return std::optional<AbandonedJob>();
       id = q.Text(0);
       q.Reset();
     }
@@ -361,9 +351,8 @@ class SqliteStore final : public Store {
                   "AND lease_expires_ms < ?");
       q.Bind(1, NowMs());
       for (;;) {
-        auto row = q.Step();
-        if (!row) return std::unexpected(row.error());
-        if (!*row) break;
+        RA_ASSIGN_OR_RETURN(const bool row, q.Step());
+        if (!row) break;
         expired.emplace_back(q.Text(0), q.Int(1));
       }
     }
@@ -384,10 +373,9 @@ class SqliteStore final : public Store {
                 "UPDATE jobs SET progress = ?, eta_s = ?, updated_at = ? "
                 "WHERE id = ? AND state = 'running' RETURNING cancel_requested");
     q.Bind(1, std::clamp(progress, 0.0, 1.0)).BindOptional(2, eta_s).Bind(3, NowRfc3339()).Bind(4, id);
-    auto row = q.Step();
-    if (!row) return std::unexpected(row.error());
-    const bool cancel = *row && q.Int(0) != 0;
-    if (*row) RA_TRY(q.Run());
+    RA_ASSIGN_OR_RETURN(const bool row, q.Step());
+    const bool cancel = row && q.Int(0) != 0;
+    if (row) RA_TRY(q.Run());
     return cancel;
   }
 
@@ -452,9 +440,8 @@ class SqliteStore final : public Store {
     {
       RA_TRY_STMT(q, *c, "SELECT id FROM jobs WHERE state = 'running'");
       for (;;) {
-        auto row = q.Step();
-        if (!row) return std::unexpected(row.error());
-        if (!*row) break;
+        RA_ASSIGN_OR_RETURN(const bool row, q.Step());
+        if (!row) break;
         running.push_back(q.Text(0));
       }
     }
@@ -503,9 +490,8 @@ class SqliteStore final : public Store {
     RA_TRY_STMT(q, *c, "SELECT kind, state, COUNT(*) FROM jobs GROUP BY kind, state");
     std::vector<JobCount> out;
     for (;;) {
-      auto row = q.Step();
-      if (!row) return std::unexpected(row.error());
-      if (!*row) break;
+      RA_ASSIGN_OR_RETURN(const bool row, q.Step());
+      if (!row) break;
       auto state = ParseJobState(q.Text(1));
       if (state) out.push_back({q.Text(0), *state, q.Int(2)});
     }
@@ -528,9 +514,8 @@ class SqliteStore final : public Store {
     q.Bind(1, job_id);
     std::vector<ArtifactRecord> out;
     for (;;) {
-      auto row = q.Step();
-      if (!row) return std::unexpected(row.error());
-      if (!*row) break;
+      RA_ASSIGN_OR_RETURN(const bool row, q.Step());
+      if (!row) break;
       out.push_back(ReadArtifact(q));
     }
     return out;
@@ -541,9 +526,8 @@ class SqliteStore final : public Store {
     RA_TRY_STMT(q, *c, std::string("SELECT ") + kArtifactColumns +
                            ", data FROM artifacts WHERE id = ?");
     q.Bind(1, id);
-    auto row = q.Step();
-    if (!row) return std::unexpected(row.error());
-    if (!*row) return NotFound("artifact", id);
+    RA_ASSIGN_OR_RETURN(const bool row, q.Step());
+    if (!row) return NotFound("artifact", id);
     ArtifactRecord a = ReadArtifact(q);
     a.data = q.Blob(7);
     q.Reset();
@@ -554,9 +538,8 @@ class SqliteStore final : public Store {
     auto c = pool_->Reader();
     RA_TRY_STMT(q, *c, std::string("SELECT ") + kArtifactColumns + " FROM artifacts WHERE id = ?");
     q.Bind(1, id);
-    auto row = q.Step();
-    if (!row) return std::unexpected(row.error());
-    if (!*row) return NotFound("artifact", id);
+    RA_ASSIGN_OR_RETURN(const bool row, q.Step());
+    if (!row) return NotFound("artifact", id);
     ArtifactRecord a = ReadArtifact(q);
     q.Reset();
     return a;
@@ -569,9 +552,8 @@ class SqliteStore final : public Store {
     auto c = pool_->Reader();
     RA_TRY_STMT(q, *c, "SELECT seq FROM artifacts WHERE id = ?");
     q.Bind(1, id);
-    auto row = q.Step();
-    if (!row) return std::unexpected(row.error());
-    if (!*row) return NotFound("artifact", id);
+    RA_ASSIGN_OR_RETURN(const bool row, q.Step());
+    if (!row) return NotFound("artifact", id);
     const std::int64_t seq = q.Int(0);
     q.Reset();
     sqlite3_blob* blob = nullptr;
@@ -631,9 +613,8 @@ class SqliteStore final : public Store {
     RA_TRY_STMT(q, *c, "PRAGMA integrity_check");
     std::string out;
     for (;;) {
-      auto row = q.Step();
-      if (!row) return std::unexpected(row.error());
-      if (!*row) break;
+      RA_ASSIGN_OR_RETURN(const bool row, q.Step());
+      if (!row) break;
       if (!out.empty()) out += "; ";
       out += q.Text(0);
     }
@@ -647,9 +628,8 @@ class SqliteStore final : public Store {
     const std::string now = NowRfc3339();
     RA_TRY_STMT(q, c, "SELECT crashes, COALESCE(lease_owner, '') FROM jobs WHERE id = ?");
     q.Bind(1, id);
-    auto row = q.Step();
-    if (!row) return std::unexpected(row.error());
-    if (!*row) return NotFound("job", id);
+    RA_ASSIGN_OR_RETURN(const bool row, q.Step());
+    if (!row) return NotFound("job", id);
     AbandonedJob out{id, q.Text(1), JobState::kQueued, static_cast<int>(q.Int(0)) + 1};
     q.Reset();
     const bool fail = out.crashes >= max_attempts;
@@ -670,9 +650,8 @@ class SqliteStore final : public Store {
   Result<JobRecord> SelectJob(Connection& c, std::string_view id) {
     RA_TRY_STMT(q, c, std::string("SELECT ") + kJobColumns + " FROM jobs WHERE id = ?");
     q.Bind(1, id);
-    auto row = q.Step();
-    if (!row) return std::unexpected(row.error());
-    if (!*row) return NotFound("job", id);
+    RA_ASSIGN_OR_RETURN(const bool row, q.Step());
+    if (!row) return NotFound("job", id);
     JobRecord j = ReadJob(q);
     q.Reset();
     return j;
