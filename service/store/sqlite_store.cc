@@ -203,7 +203,7 @@ class SqliteStore final : public Store {
     RA_TRY(tx.Begin());
     {
       RA_TRY_STMT(count, *c, "SELECT COUNT(*) FROM jobs WHERE state = 'queued'");
-      RA_ASSIGN_OR_RETURN(const bool row, count.Step());
+      RA_TRY(count.Step());  // COUNT(*) always has its one row
       const std::int64_t queued = count.Int(0);
       count.Reset();
       if (queued >= max_queued) {
