@@ -186,7 +186,7 @@ components:
         Caps: tracks.count ≤ 1000, rewards ≤ 16, mcts.iterations ≤ 20000, mcts.depth ≤ 1000,
         env.max_steps ≤ 10000, dqn.steps ≤ 2000000, tune.budget ≤ 500, mpc tracks ≤ 100.
       properties:
-        kind: {type: string, enum: [rank, train, mpc, tune, gate]}
+        kind: {type: string, enum: [rank, train, mpc, tune, gate, study]}
         candidate:
           description: "gate only: the changed reward, a stored reward id or an inline spec."
           oneOf:
@@ -200,7 +200,7 @@ components:
         rules: {$ref: '#/components/schemas/GateRules'}
         rewards:
           type: array
-          description: Stored reward ids or inline specs. rank 1..16, train 1, tune 1, mpc 0..16 (the first is the objective of mpc.objective "reward").
+          description: Stored reward ids or inline specs. rank 1..16, train 1, tune 1, study 2..16, mpc 0..16 (the first is the objective of mpc.objective "reward").
           items:
             oneOf:
               - {type: string}
@@ -212,6 +212,7 @@ components:
         dqn: {$ref: '#/components/schemas/DqnConfig', description: "train: DQN config (docs/dqn.md)."}
         mpc: {$ref: '#/components/schemas/MpcConfig', description: "mpc: mode, horizon, objective, weights, solver options (docs/references.md, docs/config.md)."}
         tune: {type: object, description: "tune: budget, algorithm (bobyqa | direct-l)."}
+        study: {$ref: '#/components/schemas/StudyConfig', description: "study: the ranking-agreement study across difficulty ladders (docs/config.md StudyConfig); the only key of a study job besides rewards."}
         tracks: {$ref: '#/components/schemas/Tracks', description: "Evaluation tracks; the default count and the cap depend on the kind (docs/config.md)."}
         adaptive: {type: boolean, default: false, description: "rank: successive elimination on paired differences."}
         adaptive_round: {type: integer, minimum: 2, maximum: 10000, default: 10, description: "rank: episodes per candidate per adaptive round."}
@@ -237,7 +238,7 @@ components:
       required: [id, kind, state, progress, eta_s, created_at, started_at, finished_at, attempts, cancel_requested, links]
       properties:
         id: {type: string}
-        kind: {type: string, enum: [rank, train, mpc, tune, gate, test]}
+        kind: {type: string, enum: [rank, train, mpc, tune, gate, study, test]}
         state: {type: string, enum: [queued, running, succeeded, failed, cancelled]}
         progress: {type: number, minimum: 0, maximum: 1}
         eta_s: {type: [number, "null"], description: Estimated seconds left while running.}
@@ -249,7 +250,7 @@ components:
         cancel_requested: {type: boolean}
         config: {type: object, description: The normalised config (absent in listings).}
         result:
-          description: "rank: a RankResult (ranking, failed, references, adaptive, config, wall_s, candidate_cpu_s, sim_steps, ladder); train: reward, training, evaluation, model; mpc: tracks; tune: best, trace, …; gate: verdict, reasons, rules, candidate, baseline, ranking, config (absent in listings)."
+          description: "rank: a RankResult (ranking, failed, references, adaptive, config, wall_s, candidate_cpu_s, sim_steps, ladder); train: reward, training, evaluation, model; mpc: tracks; tune: best, trace, …; gate: verdict, reasons, rules, candidate, baseline, ranking, config; study: the study's results.json (config, speed_ladder, budget_ladder, rollouts, compute) (absent in listings)."
           anyOf:
             - {$ref: '#/components/schemas/RankResult'}
             - {type: object, description: "The other kinds' results."}
@@ -433,6 +434,28 @@ components:
         axis: {type: string, enum: [speed, iterations, lane_half_width]}
         levels: {type: array, minItems: 2, maxItems: 8, items: {type: number}}
         early_stop: {type: boolean, default: true, description: "Skip harder levels for a candidate that clearly failed one (Wilson 95 % upper bound of its success rate < 0.5)."}
+    StudyConfig:
+      type: object
+      additionalProperties: false
+      required: [speed_ladder]
+      description: |
+        study: MCTS speed and iterations ladders against DQN agents trained at every level
+        (experiments/ranking_agreement/ladder_study.h). Errors name `study.<field>`.
+        Generated from experiments/ranking_agreement/ladder_study_config.cc (docs/config.md).
+      properties:
+        speed_ladder: {$ref: '#/components/schemas/LadderRequest'}
+        budget_ladder: {$ref: '#/components/schemas/LadderRequest'}
+        dqn_checkpoints: {type: array, minItems: 2, items: {type: integer, minimum: 1000}, default: [25000, 50000, 100000, 200000]}
+        budget_speed: {type: number, exclusiveMinimum: 0, maximum: 100, default: 10.0}
+        tracks: {$ref: '#/components/schemas/Tracks'}
+        dqn_steps: {type: integer, minimum: 1000, maximum: 5000000, default: 200000}
+        train_seeds: {type: integer, minimum: 2, maximum: 20, default: 5}
+        variant: {type: string, enum: [spec, steering], default: steering}
+        frame_stack: {type: integer, minimum: 1, maximum: 8, default: 1}
+        rollouts: {type: array, minItems: 1, maxItems: 4, items: {type: string, enum: [random, hold, pure_pursuit, greedy]}, default: [random]}
+        iterations: {type: integer, minimum: 1, maximum: 20000, default: 200}
+        max_steps: {type: integer, minimum: 1, maximum: 10000, default: 1000}
+        bootstrap: {type: integer, minimum: 100, maximum: 100000, default: 1000}
     RankRow:
       type: object
       required: [name, mean_steps, ci95, median_steps, success_rate, mean_abs_d, episodes, sim_steps]
@@ -692,7 +715,7 @@ paths:
           content:
             application/json:
               schema: {$ref: '#/components/schemas/Limits'}
-              example: {jobs: {tracks_count: 1000, rewards_per_job: 16, mcts_iterations: 20000, mcts_depth: 1000, env_max_steps: 10000, dqn_steps: 2000000, tune_budget: 500, sim_steps_per_job: 5.0e10, train_work_per_job: 2.0e12, track_points: 4000000, replay_bytes: 1073741824, artifact_bytes: 268435456}, http: {max_body_bytes: 1048576, max_head_bytes: 16384, max_headers: 100, head_timeout_s: 5, body_timeout_s: 30, max_json_depth: 64}, queue: {max_queued: 100, max_wait_s: 60}}
+              example: {jobs: {tracks_count: 1000, rewards_per_job: 16, mcts_iterations: 20000, mcts_depth: 1000, env_max_steps: 10000, dqn_steps: 2000000, tune_budget: 500, sim_steps_per_job: 5.0e10, train_work_per_job: 2.0e12, study_work_per_job: 1.0e14, track_points: 4000000, replay_bytes: 1073741824, artifact_bytes: 268435456}, http: {max_body_bytes: 1048576, max_head_bytes: 16384, max_headers: 100, head_timeout_s: 5, body_timeout_s: 30, max_json_depth: 64}, queue: {max_queued: 100, max_wait_s: 60}}
   /v1/workers:
     get:
       operationId: listWorkers

@@ -41,6 +41,7 @@ struct ServeArgs {
   double webhook_timeout = 5;
   double max_sim_steps = service::JobLimits{}.max_sim_steps;
   double max_train_work = service::JobLimits{}.max_train_work;
+  double max_study_work = service::JobLimits{}.max_study_work;
   std::int64_t max_track_points = service::JobLimits{}.max_track_points;
   std::string isolation = "process";
   service::WorkerProcessConfig process;
@@ -96,6 +97,7 @@ int RunServe(const ServeArgs& a) {
   config.webhooks.timeout_s = a.webhook_timeout;
   config.limits.max_sim_steps = a.max_sim_steps;
   config.limits.max_train_work = a.max_train_work;
+  config.limits.max_study_work = a.max_study_work;
   config.limits.max_track_points = a.max_track_points;
 
   if (a.workers == 0 && !service::IsPostgresUrl(a.db)) {
@@ -191,6 +193,10 @@ CommandRegistrar reg("serve", [](CLI::App& app, CliContext& ctx) {
       ->capture_default_str();
   sub->add_option("--max-train-work", args->max_train_work, "Estimated multiply-adds a train job may take")
       ->check(CLI::Range(1e6, 1e17))
+      ->capture_default_str();
+  sub->add_option("--max-study-work", args->max_study_work,
+                  "Estimated multiply-adds the trainings of a study job may take, all agents together")
+      ->check(CLI::Range(1e6, 1e18))
       ->capture_default_str();
   sub->add_option("--max-track-points", args->max_track_points, "Centerline samples a track may have")
       ->check(CLI::Range(std::int64_t{1000}, std::int64_t{100000000}))

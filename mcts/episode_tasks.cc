@@ -7,6 +7,7 @@
 
 #include "common/cpu_time.h"
 #include "common/parallel.h"
+#include "common/wire_double.h"
 #include "mcts/mcts_policy.h"
 #include "mcts/rank.h"
 
@@ -15,22 +16,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// JSON numbers cannot be inf or nan.
-nlohmann::json WireDouble(double x) {
-  if (std::isfinite(x)) return x;
-  if (std::isnan(x)) return "nan";
-  return x > 0 ? "inf" : "-inf";
-}
-
 Result<double> ReadDouble(const nlohmann::json& j, const char* field) {
-  if (j.is_number()) return j.get<double>();
-  if (j.is_string()) {
-    const std::string s = j.get<std::string>();
-    if (s == "nan") return std::nan("");
-    if (s == "inf") return HUGE_VAL;
-    if (s == "-inf") return -HUGE_VAL;
-  }
-  return MakeError(ErrorKind::kInvalidArgument, "bad_episode_record", std::string(field) + " is not a number");
+  return ReadWireDouble(j, field, "bad_episode_record");
 }
 
 nlohmann::json FailureToJson(const NonFiniteReward& f) {

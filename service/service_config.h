@@ -23,6 +23,7 @@ struct JobLimits {
   // Totals estimated from the whole config (work_caps.h):
   double max_sim_steps = 5e10;            // simulator steps of a rank or tune job (≈ 1.5 h on 2 cores)
   double max_train_work = 2e12;           // multiply-adds of a train job (≈ 30× the default run)
+  double max_study_work = 1e14;           // multiply-adds of a study job's trainings (≈ 1500 default runs)
   std::int64_t max_track_points = 4000000;   // centerline samples per track (32 B each)
   std::int64_t max_replay_bytes = 1ll << 30; // DQN replay buffer
   std::int64_t max_artifact_bytes = 256ll << 20;  // one artifact a job stores (the job fails beyond)

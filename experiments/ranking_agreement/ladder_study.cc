@@ -1,33 +1,19 @@
 #include "experiments/ranking_agreement/ladder_study.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <memory>
 
 #include <fmt/format.h>
 
-#include "common/cpu_time.h"
 #include "common/rng.h"
 #include "common/stats.h"
-#include "dqn/dqn_policy.h"
 #include "experiments/ranking_agreement/agents.h"
+#include "experiments/ranking_agreement/training_tasks.h"
 
 namespace ra::experiments {
-
-Status ValidateLadderStudy(const LadderStudyArgs& a) {
-  if (a.train_seeds < 2 || a.train_seeds > 20 || a.tracks < 2 || a.tracks > 10000 || a.bootstrap < 100 ||
-      a.dqn_checkpoints.size() < 2) {
-    return FieldError("", "need 2..20 training seeds, 2..10000 tracks, >= 100 bootstrap resamples and "
-                          ">= 2 DQN checkpoints");
-  }
-  for (std::size_t i = 0; i < a.dqn_checkpoints.size(); ++i) {
-    if (a.dqn_checkpoints[i] < 1000 || (i > 0 && a.dqn_checkpoints[i] <= a.dqn_checkpoints[i - 1])) {
-      return FieldError("dqn_checkpoints", "--dqn-checkpoints must be increasing training budgets >= 1000 steps");
-    }
-  }
-  return {};
-}
 
 Draw Identity(int n) {
   Draw d(static_cast<std::size_t>(n));
@@ -133,48 +119,30 @@ std::vector<LevelScores> MctsLevels(const mcts::LadderReport& ladder, const std:
   return out;
 }
 
-// The ranking configuration both ladders start from (full grid, no references).
-mcts::RankConfig BaseRankConfig(const LadderStudyArgs& a) {
-  mcts::RankConfig rc;
-  rc.env.max_steps = a.max_steps;
-  rc.seed0 = a.seed0;
-  rc.tracks = a.tracks;
-  rc.threads = a.threads;
-  rc.mcts.iterations = a.iterations;
-  rc.references = false;
-  return rc;
-}
-
 // The speed ladder and the budget ladder with one rollout policy, full grid (no early
 // stop: the agreement needs every level of every reward).
 Result<MctsSide> RunMctsSide(const LadderStudyArgs& a, const std::vector<mcts::Candidate>& candidates,
                              const std::vector<std::string>& names, mcts::RolloutPolicy rollout,
-                             const ProgressFor& progress) {
-  mcts::RankConfig rc = BaseRankConfig(a);
-  rc.mcts.rollout = rollout;
+                             const LadderStudyExecutors& executors, const ProgressFor& progress) {
   const std::string name(mcts::RolloutName(rollout));
-  const auto rank = [&](mcts::LadderConfig ladder, double speed, const std::string& what) {
-    mcts::RankConfig c = rc;
-    c.env.speed = speed;
-    ladder.early_stop = false;
-    c.ladder = ladder;
+  const auto rank = [&](bool budget, const std::string& what) {
     RunControl control;
     control.on_progress = Progress(progress, "MCTS (" + name + " rollouts) " + what);
-    return mcts::Rank(candidates, c, control);
+    control.cancel = executors.cancel;
+    return mcts::Rank(candidates, StudyRankConfig(a, rollout, budget), control, {}, executors.episodes);
   };
   MctsSide side;
   side.rollout = name;
-  double cpu0 = ProcessCpuSeconds();
-  auto speed_rank = rank(a.speed_ladder, rc.env.speed, "speed ladder");
-  side.speed_cpu_s = ProcessCpuSeconds() - cpu0;
-  cpu0 = ProcessCpuSeconds();
-  auto budget_rank = rank(a.budget_ladder, a.budget_speed, "budget ladder");
-  side.budget_cpu_s = ProcessCpuSeconds() - cpu0;
+  auto speed_rank = rank(false, "speed ladder");
+  auto budget_rank = rank(true, "budget ladder");
   if (!speed_rank) return std::unexpected(speed_rank.error());
   if (!budget_rank) return std::unexpected(budget_rank.error());
   if (!speed_rank->failed.empty() || !budget_rank->failed.empty()) {
     return MakeError(ErrorKind::kInternal, "non_finite_reward", "a reward is not finite (rank it for details)");
   }
+  // The episodes' own CPU time, wherever they ran (other workers' included).
+  side.speed_cpu_s = speed_rank->candidate_cpu_s;
+  side.budget_cpu_s = budget_rank->candidate_cpu_s;
   side.speed = MctsLevels(*speed_rank->ladder, names);
   side.budget = MctsLevels(*budget_rank->ladder, names);
   side.speed_ladder = speed_rank->ladder;
@@ -183,78 +151,83 @@ Result<MctsSide> RunMctsSide(const LadderStudyArgs& a, const std::vector<mcts::C
   return side;
 }
 
-struct DqnLevel {
-  LevelScores scores;
-  double train_cpu_s = 0, eval_cpu_s = 0;
-  std::int64_t train_steps = 0;
-};
-
-// Trains every reward × seed at `env` with `steps` and evaluates greedily on the plan.
-Result<DqnLevel> TrainAndEvaluate(const LadderStudyArgs& a, const std::vector<StudyReward>& specs,
-                                  const sim::EnvConfig& env, std::int64_t steps, const std::string& label,
-                                  const ProgressFor& progress) {
-  dqn::DqnConfig base;
-  base.env = env;
-  base.steps = steps;
-  base.frame_stack = a.frame_stack;
-  auto variant = VariantByName(a.variant, base);
-  if (!variant) return std::unexpected(variant.error());
-  DqnLevel out;
-  double cpu0 = ProcessCpuSeconds();
-  Result<VariantAgents> agents = MakeError(ErrorKind::kInternal, "not_run", "not run");
-  agents = TrainVariant(*variant, specs, a.train_seeds, a.threads,
-                        Progress(progress, fmt::format("DQN {}: training {} agents", label,
-                                                       specs.size() * static_cast<std::size_t>(a.train_seeds))));
-  if (!agents) return std::unexpected(agents.error());
-  out.train_cpu_s = ProcessCpuSeconds() - cpu0;
-  for (const auto& t : agents->agents) out.train_steps += t.env_steps;
-  cpu0 = ProcessCpuSeconds();
-  sim::EvaluationPlan plan{env, a.seed0, a.tracks, a.threads};
+// Trains and evaluates every level's agents in one batch (so that, as tasks, every
+// training of the study can run at once) and puts each level's scores where it goes.
+// Each level's scores go to `into[level]`.
+Status TrainAndEvaluate(const LadderStudyArgs& a, const std::vector<StudyReward>& specs,
+                        const std::vector<StudyDqnLevel>& levels, const std::vector<std::vector<LevelScores>*>& into,
+                        const LadderStudyExecutors& executors, const ProgressFor& progress, LadderStudy& out) {
   const auto n_seeds = static_cast<std::size_t>(a.train_seeds);
-  for (std::size_t r = 0; r < specs.size(); ++r) {
-    out.scores.steps.emplace_back();
-    out.scores.abs_d.emplace_back();
-    for (std::size_t s = 0; s < n_seeds; ++s) {
-      auto net = std::make_shared<const dqn::Mlp>(agents->agents[r * n_seeds + s].network);
-      auto stats = dqn::Evaluate(net, specs[r].name, specs[r].reward, plan);
-      if (!stats) return std::unexpected(stats.error());
-      out.scores.steps.back().push_back(stats->steps);
-      out.scores.abs_d.back().push_back(stats->abs_d);
+  std::vector<TrainingUnit> units;
+  for (const StudyDqnLevel& level : levels) {
+    for (std::size_t r = 0; r < specs.size(); ++r) {
+      for (std::size_t s = 0; s < n_seeds; ++s) {
+        TrainingUnit u{static_cast<int>(r), level.config, a.seed0, a.tracks};
+        u.config.seed = s;
+        units.push_back(std::move(u));
+      }
     }
   }
-  out.eval_cpu_s = ProcessCpuSeconds() - cpu0;
-  return out;
+  std::string label = levels.front().label;
+  if (levels.size() > 1) label += " … " + levels.back().label;
+  auto bar = Progress(progress, fmt::format("DQN {}: training {} agents", label, units.size()));
+  std::atomic<int> done{0};
+  const auto units_done = [&](int n) {
+    const int now = done.fetch_add(n) + n;
+    if (bar) bar(static_cast<double>(now) / static_cast<double>(units.size()));
+  };
+  RunControl control;
+  control.cancel = executors.cancel;
+  RA_ASSIGN_OR_RETURN(auto agents, executors.trainings
+                                       ? executors.trainings(units, units_done)
+                                       : RunTrainingUnitsHere(specs, units, a.threads, units_done, control));
+  if (agents.size() != units.size()) {
+    return MakeError(ErrorKind::kInternal, "bad_trainings", "the executor returned a different number of agents");
+  }
+  std::size_t i = 0;
+  for (std::size_t l = 0; l < levels.size(); ++l) {
+    LevelScores scores;
+    double level_train_cpu_s = 0;
+    for (std::size_t r = 0; r < specs.size(); ++r) {
+      scores.steps.emplace_back();
+      scores.abs_d.emplace_back();
+      for (std::size_t s = 0; s < n_seeds; ++s, ++i) {
+        const TrainedAgent& agent = agents[i];
+        if (static_cast<int>(agent.steps.size()) != a.tracks) {
+          return MakeError(ErrorKind::kInternal, "bad_trainings", "an agent was evaluated on the wrong tracks");
+        }
+        scores.steps.back().push_back(agent.steps);
+        scores.abs_d.back().push_back(agent.abs_d);
+        level_train_cpu_s += agent.train_cpu_s;
+        out.eval_cpu_s += agent.eval_cpu_s;
+        out.train_steps += agent.env_steps;
+      }
+    }
+    out.train_cpu_s += level_train_cpu_s;
+    out.level_train_cpu_s.push_back(level_train_cpu_s);
+    into[l]->push_back(std::move(scores));
+  }
+  return {};
 }
 
 // DQN agents trained at every speed level, and at the budget speed with every training
 // budget (the speed ladder's agents are reused where they match).
-Status RunDqnSide(const LadderStudyArgs& a, const std::vector<StudyReward>& rewards, const ProgressFor& progress,
-                  LadderStudy& out) {
-  const sim::EnvConfig base_env = BaseRankConfig(a).env;
-  // Trains and evaluates one DQN level into `levels`, adding its cost to the totals.
-  const auto run_level = [&](double speed, std::int64_t steps, const std::string& label,
-                             std::vector<LevelScores>& levels) -> Status {
-    sim::EnvConfig env = base_env;
-    env.speed = speed;
-    RA_ASSIGN_OR_RETURN(DqnLevel level, TrainAndEvaluate(a, rewards, env, steps, label, progress));
-    out.train_cpu_s += level.train_cpu_s;
-    out.eval_cpu_s += level.eval_cpu_s;
-    out.train_steps += level.train_steps;
-    out.level_train_cpu_s.push_back(level.train_cpu_s);
-    levels.push_back(std::move(level.scores));
-    return {};
-  };
-  for (double speed : a.speed_ladder.levels) {
-    RA_TRY(run_level(speed, a.dqn_steps, fmt::format("{:g} m/s", speed), out.dqn_speed));
-  }
+Status RunDqnSide(const LadderStudyArgs& a, const std::vector<StudyReward>& rewards,
+                  const LadderStudyExecutors& executors, const ProgressFor& progress, LadderStudy& out) {
+  RA_ASSIGN_OR_RETURN(auto levels, StudyDqnLevels(a));
+  std::vector<LevelScores> trained_budget;
+  std::vector<std::vector<LevelScores>*> into;
+  for (const StudyDqnLevel& level : levels) into.push_back(level.budget < 0 ? &out.dqn_speed : &trained_budget);
+  RA_TRY(TrainAndEvaluate(a, rewards, levels, into, executors, progress, out));
+  const auto& speeds = a.speed_ladder.levels;
+  const auto same = std::find(speeds.begin(), speeds.end(), a.budget_speed);
+  std::size_t next = 0;
   for (std::int64_t budget : a.dqn_checkpoints) {
-    const auto& levels = a.speed_ladder.levels;
-    const auto same = std::find(levels.begin(), levels.end(), a.budget_speed);
-    if (budget == a.dqn_steps && same != levels.end()) {
-      out.dqn_budget.push_back(out.dqn_speed[static_cast<std::size_t>(same - levels.begin())]);
-      continue;
+    if (budget == a.dqn_steps && same != speeds.end()) {
+      out.dqn_budget.push_back(out.dqn_speed[static_cast<std::size_t>(same - speeds.begin())]);
+    } else {
+      out.dqn_budget.push_back(std::move(trained_budget[next++]));
     }
-    RA_TRY(run_level(a.budget_speed, budget, fmt::format("{} steps", budget), out.dqn_budget));
   }
   return {};
 }
@@ -285,8 +258,48 @@ void Agree(const LadderStudyArgs& a, const LadderStudy& study, MctsSide& side) {
 
 }  // namespace
 
+mcts::RankConfig StudyRankConfig(const LadderStudyArgs& a, mcts::RolloutPolicy rollout, bool budget_ladder) {
+  mcts::RankConfig rc;
+  rc.env.max_steps = a.max_steps;
+  rc.seed0 = a.seed0;
+  rc.tracks = a.tracks;
+  rc.threads = a.threads;
+  rc.mcts.iterations = a.iterations;
+  rc.mcts.rollout = rollout;
+  rc.references = false;
+  mcts::LadderConfig ladder = budget_ladder ? a.budget_ladder : a.speed_ladder;
+  ladder.early_stop = false;
+  if (budget_ladder) rc.env.speed = a.budget_speed;
+  rc.ladder = ladder;
+  return rc;
+}
+
+Result<std::vector<StudyDqnLevel>> StudyDqnLevels(const LadderStudyArgs& a) {
+  sim::EnvConfig base_env;
+  base_env.max_steps = a.max_steps;
+  std::vector<StudyDqnLevel> out;
+  const auto add = [&](double speed, std::int64_t steps, std::int64_t budget, std::string label) -> Status {
+    dqn::DqnConfig base;
+    base.env = base_env;
+    base.env.speed = speed;
+    base.steps = steps;
+    base.frame_stack = a.frame_stack;
+    RA_ASSIGN_OR_RETURN(DqnVariant variant, VariantByName(a.variant, base));
+    out.push_back({variant.config, budget, std::move(label)});
+    return {};
+  };
+  for (double speed : a.speed_ladder.levels) RA_TRY(add(speed, a.dqn_steps, -1, fmt::format("{:g} m/s", speed)));
+  const auto& speeds = a.speed_ladder.levels;
+  const bool reuse = std::find(speeds.begin(), speeds.end(), a.budget_speed) != speeds.end();
+  for (std::int64_t budget : a.dqn_checkpoints) {
+    if (budget == a.dqn_steps && reuse) continue;
+    RA_TRY(add(a.budget_speed, budget, budget, fmt::format("{} steps", budget)));
+  }
+  return out;
+}
+
 Result<LadderStudy> RunLadderStudy(const LadderStudyArgs& a, const std::vector<StudyReward>& rewards,
-                                   const ProgressFor& progress) {
+                                   const ProgressFor& progress, const LadderStudyExecutors& executors) {
   RA_TRY(ValidateLadderStudy(a));
   LadderStudy out;
   out.args = a;
@@ -295,16 +308,15 @@ Result<LadderStudy> RunLadderStudy(const LadderStudyArgs& a, const std::vector<S
     out.names.push_back(s.name);
     candidates.push_back({s.name, s.reward});
   }
-  const double cpu_start = ProcessCpuSeconds();
   for (mcts::RolloutPolicy rollout : a.rollouts) {
-    RA_ASSIGN_OR_RETURN(MctsSide side, RunMctsSide(a, candidates, out.names, rollout, progress));
+    RA_ASSIGN_OR_RETURN(MctsSide side, RunMctsSide(a, candidates, out.names, rollout, executors, progress));
     out.sides.push_back(std::move(side));
   }
-  out.mcts = BaseRankConfig(a).mcts;
-  out.mcts.rollout = a.rollouts.front();
-  RA_TRY(RunDqnSide(a, rewards, progress, out));
+  out.mcts = StudyRankConfig(a, a.rollouts.front(), false).mcts;
+  RA_TRY(RunDqnSide(a, rewards, executors, progress, out));
   for (MctsSide& side : out.sides) Agree(a, out, side);
-  out.total_cpu_s = ProcessCpuSeconds() - cpu_start;
+  out.total_cpu_s = out.train_cpu_s + out.eval_cpu_s;
+  for (const MctsSide& side : out.sides) out.total_cpu_s += side.speed_cpu_s + side.budget_cpu_s;
   return out;
 }
 

@@ -7,6 +7,7 @@
 // results.json and results.md from that (ladder_study_report.cc).
 #pragma once
 
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -15,9 +16,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/config_fields.h"
 #include "common/error.h"
 #include "experiments/ranking_agreement/compare.h"
 #include "experiments/ranking_agreement/study.h"
+#include "experiments/ranking_agreement/training_tasks.h"
+#include "dqn/dqn_config.h"
+#include "mcts/episode_tasks.h"
+#include "mcts/rank.h"
 #include "mcts/ladder.h"
 #include "mcts/ladder_config.h"
 #include "mcts/mcts_config.h"
@@ -26,9 +32,9 @@ namespace ra::experiments {
 
 struct LadderStudyArgs {
   std::vector<std::string> specs;  // reward spec files
-  mcts::LadderConfig speed_ladder;           // axis speed
-  mcts::LadderConfig budget_ladder;          // axis iterations
-  std::vector<std::int64_t> dqn_checkpoints; // training budgets of the learning-speed side
+  mcts::LadderConfig speed_ladder;           // axis speed (no default: a study names its levels)
+  mcts::LadderConfig budget_ladder{mcts::LadderAxis::kIterations, {5, 10, 20, 50, 200}, true};
+  std::vector<std::int64_t> dqn_checkpoints = {25000, 50000, 100000, 200000};  // learning-speed side
   double budget_speed = 10.0;                // speed of the budget comparison, m/s
   int tracks = 20;
   std::uint64_t seed0 = 0;
@@ -47,8 +53,18 @@ struct LadderStudyArgs {
   std::string command_line;
 };
 
-// kInvalidArgument when the counts are out of range or the checkpoints do not increase.
+// kInvalidArgument naming the field when the counts are out of range, a ladder is on the
+// wrong axis or invalid, the checkpoints do not increase, or a rollout or variant is unknown.
 Status ValidateLadderStudy(const LadderStudyArgs& args);
+
+// The study as a job's config (the `study` job kind, docs/experiments.md): the field
+// table drives its JSON both ways, the docs' table and the OpenAPI schema. `specs`,
+// `threads` and `command_line` are not part of it (the job's rewards, the worker's threads).
+const config::Table<LadderStudyArgs>& LadderStudyFields();
+nlohmann::json ToJson(const LadderStudyArgs& args);
+// Absent keys keep the defaults; unknown keys, bad values and ValidateLadderStudy's
+// failures are errors naming the field.
+Result<LadderStudyArgs> LadderStudyArgsFromJson(const nlohmann::json& j);
 
 // One side's episodes at one level: [reward][agent][track] (MCTS has one "agent").
 struct LevelScores {
@@ -85,15 +101,38 @@ struct LadderStudy {
   mcts::MctsConfig mcts;            // the main side's planner
   std::vector<MctsSide> sides;      // per rollout policy, the main one first
   std::vector<LevelScores> dqn_speed, dqn_budget;  // per speed level; per training budget
-  double train_cpu_s = 0, eval_cpu_s = 0;           // process CPU time
+  double train_cpu_s = 0, eval_cpu_s = 0;           // summed CPU time of the agents' threads
   std::int64_t train_steps = 0;
   std::vector<double> level_train_cpu_s;            // per DQN level trained, in training order
-  double total_cpu_s = 0;                           // process CPU time of the whole study
+  double total_cpu_s = 0;                           // MCTS episodes + DQN training + evaluation, CPU-s
 };
+
+// Where the study's work runs: the MCTS ladders' episodes and the DQN agents' trainings
+// (empty: on args.threads threads here). Either way the study is the same apart from
+// timings (the `*_cpu_s` fields).
+struct LadderStudyExecutors {
+  mcts::EpisodeExecutor episodes;
+  TrainingExecutor trainings;
+  const std::atomic<bool>* cancel = nullptr;  // set and true: the study stops with kCancelled
+};
+
+// The ranking of one ladder with one rollout policy (full grid: the agreement needs every
+// level of every reward).
+mcts::RankConfig StudyRankConfig(const LadderStudyArgs& args, mcts::RolloutPolicy rollout, bool budget_ladder);
+
+// A DQN level the study trains every reward × seed at: the speed ladder's levels with
+// dqn_steps, then each training budget at budget_speed (a budget equal to dqn_steps at a
+// speed of the speed ladder reuses that level's agents and is not listed).
+struct StudyDqnLevel {
+  dqn::DqnConfig config;      // the variant at the level (env, steps); seed set per agent
+  std::int64_t budget = -1;   // the training budget of the budget side; -1: a speed level
+  std::string label;          // "30 m/s", "50000 steps"
+};
+Result<std::vector<StudyDqnLevel>> StudyDqnLevels(const LadderStudyArgs& args);
 
 // Runs the study (ValidateLadderStudy first); `rewards` are the loaded args.specs.
 Result<LadderStudy> RunLadderStudy(const LadderStudyArgs& args, const std::vector<StudyReward>& rewards,
-                                   const ProgressFor& progress = {});
+                                   const ProgressFor& progress = {}, const LadderStudyExecutors& executors = {});
 
 nlohmann::json LadderStudyJson(const LadderStudy& study);
 std::string LadderStudyMarkdown(const LadderStudy& study);

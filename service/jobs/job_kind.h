@@ -115,7 +115,7 @@ inline nlohmann::json WithoutGenericKeys(const nlohmann::json& config) {
   return j;
 }
 
-// rank (mcts), train (dqn), mpc and tune (baselines), gate (gate/).
+// rank (mcts), train (dqn), mpc and tune (baselines), gate (gate/), study (experiments/).
 void RegisterBuiltinKinds(JobKindRegistry& registry);
 
 }  // namespace ra::service

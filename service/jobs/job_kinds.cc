@@ -1,4 +1,4 @@
-// The job kinds the service runs; each kind's runner lives in its own <kind>_job.cc.
+// The job kinds the service runs (rank, train, mpc, tune, gate, study); each kind's runner lives in its own <kind>_job.cc.
 #include "service/jobs/job_kind.h"
 
 namespace ra::service {
@@ -8,6 +8,7 @@ void RegisterTrainKind(JobKindRegistry& registry);
 void RegisterMpcKind(JobKindRegistry& registry);
 void RegisterTuneKind(JobKindRegistry& registry);
 void RegisterGateKind(JobKindRegistry& registry);
+void RegisterStudyKind(JobKindRegistry& registry);
 
 void RegisterBuiltinKinds(JobKindRegistry& registry) {
   RegisterRankKind(registry);
@@ -15,6 +16,7 @@ void RegisterBuiltinKinds(JobKindRegistry& registry) {
   RegisterMpcKind(registry);
   RegisterTuneKind(registry);
   RegisterGateKind(registry);
+  RegisterStudyKind(registry);
 }
 
 }  // namespace ra::service

@@ -150,7 +150,9 @@ Result<PreparedJob> PrepareJob(const nlohmann::json& body, Store& store, const J
   if (!body.is_object()) return FieldError("(body)", "must be a JSON object");
   PreparedJob out;
   if (!body.contains("kind") || !body["kind"].is_string()) {
-    return FieldError("kind", "is required: one of rank, train, mpc, tune, gate");
+    std::string known;
+    for (const auto& n : kinds.Names()) known += (known.empty() ? "" : ", ") + n;
+    return FieldError("kind", "is required: one of " + known);
   }
   const std::string kind = body["kind"].get<std::string>();
   out.kind = kinds.Find(kind);

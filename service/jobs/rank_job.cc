@@ -12,6 +12,7 @@
 #include "mcts/rank.h"
 #include "service/http/api_error.h"
 #include "service/jobs/csv_cell.h"
+#include "service/jobs/episode_task_executor.h"
 #include "service/jobs/job_kind.h"
 #include "service/jobs/work_caps.h"
 #include "service/jobs/reward_check.h"
@@ -32,45 +33,6 @@ std::string RankingCsv(const mcts::RankReport& report) {
                        row.separated_from_next ? "true" : "false");
   }
   return out;
-}
-
-// The ranking's episodes as tasks: every range cut into chunks of ItemsPerTask()
-// episodes, run wherever workers claim them, the records put back in range order.
-mcts::EpisodeExecutor TaskExecutor(TaskRunner& tasks) {
-  return [&tasks](const std::vector<mcts::Candidate>& candidates, const mcts::RankConfig& config,
-                  const std::vector<mcts::EpisodeRange>& ranges, const std::function<void(int)>& episodes_done)
-             -> Result<std::vector<std::vector<mcts::EpisodeRecord>>> {
-    const int chunk = std::max(1, tasks.ItemsPerTask());
-    const nlohmann::json level = mcts::ToJson(config);  // without threads: each worker uses its own
-    std::vector<nlohmann::json> specs;
-    std::vector<std::size_t> owner;  // spec -> range
-    int episodes = 0;
-    for (std::size_t r = 0; r < ranges.size(); ++r) {
-      for (int first = ranges[r].first; first < ranges[r].first + ranges[r].count; first += chunk) {
-        const int count = std::min(chunk, ranges[r].first + ranges[r].count - first);
-        specs.push_back({{"config", level},
-                         {"candidate", candidates[static_cast<std::size_t>(ranges[r].candidate)].name},
-                         {"first", first},
-                         {"count", count}});
-        owner.push_back(r);
-        episodes += count;
-      }
-    }
-    int reported = 0;
-    const int n_specs = static_cast<int>(specs.size());
-    RA_ASSIGN_OR_RETURN(auto results, tasks.RunTasks(specs, [&](int finished) {
-      const int now = static_cast<int>(static_cast<std::int64_t>(episodes) * finished / std::max(1, n_specs));
-      if (now > reported) episodes_done(now - reported);
-      reported = std::max(reported, now);
-    }));
-    std::vector<std::vector<mcts::EpisodeRecord>> out(ranges.size());
-    for (std::size_t i = 0; i < specs.size(); ++i) {
-      RA_ASSIGN_OR_RETURN(auto records, mcts::EpisodeRecordsFromJson(results[i]));
-      auto& dest = out[owner[i]];
-      dest.insert(dest.end(), std::make_move_iterator(records.begin()), std::make_move_iterator(records.end()));
-    }
-    return out;
-  };
 }
 
 class RankKind final : public JobKind {
@@ -104,7 +66,7 @@ class RankKind final : public JobKind {
       candidates.push_back({entry.at("name").get<std::string>(), compiled});
     }
     mcts::EpisodeExecutor executor;
-    if (ctx.tasks != nullptr) executor = TaskExecutor(*ctx.tasks);
+    if (ctx.tasks != nullptr) executor = EpisodeTaskExecutor(*ctx.tasks);
     RA_ASSIGN_OR_RETURN(auto report,
                         mcts::Rank(candidates, config, ctx.control, baselines::StandardReferences(), executor));
     JobOutput out;
@@ -119,23 +81,15 @@ class RankKind final : public JobKind {
   // {"config": a level's RankConfig, "candidate": name, "first", "count"} → the episodes'
   // records (mcts/episode_tasks.h), on ctx.threads threads.
   Result<nlohmann::json> RunTask(const JobContext& ctx, const nlohmann::json& spec) const override {
-    if (!spec.is_object() || !spec.contains("config") || !spec.contains("candidate") || !spec.contains("first") ||
-        !spec.contains("count")) {
-      return MakeError(ErrorKind::kInternal, "bad_task", "a rank task needs config, candidate, first and count");
-    }
-    RA_ASSIGN_OR_RETURN(auto config, mcts::RankConfigFromJson(spec.at("config")));
-    config.threads = ctx.threads;
-    const std::string name = spec.at("candidate").get<std::string>();
+    const bool named = spec.is_object() && spec.contains("candidate") && spec.at("candidate").is_string();
+    const std::string wanted = named ? spec.at("candidate").get<std::string>() : "";
+    std::vector<mcts::Candidate> candidates;  // only the one the task runs
     for (const auto& entry : ctx.config.at("rewards")) {
-      if (entry.at("name").get<std::string>() != name) continue;
+      if (entry.at("name").get<std::string>() != wanted) continue;
       RA_ASSIGN_OR_RETURN(auto compiled, CompileEntry(entry));
-      const mcts::Candidate candidate{name, compiled};
-      auto records = mcts::RunEpisodeRange(candidate, config, spec.at("first").get<int>(), spec.at("count").get<int>(),
-                                           ctx.control);
-      if (ctx.control.Cancelled()) return MakeError(ErrorKind::kCancelled, "cancelled", "task cancelled");
-      return mcts::EpisodeRecordsToJson(records);
+      candidates.push_back({entry.at("name").get<std::string>(), compiled});
     }
-    return MakeError(ErrorKind::kInternal, "bad_task", "the job has no candidate named '" + name + "'");
+    return RunEpisodeTask(ctx, spec, candidates);
   }
 
  private:

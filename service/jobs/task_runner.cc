@@ -98,10 +98,16 @@ void RunClaimedTask(Store& store, const JobKindRegistry& kinds, const TaskOption
   std::atomic<bool> cancel{false};
   Result<nlohmann::json> result = MakeError(ErrorKind::kInternal, "not_run", "not run");
   const auto start = std::chrono::steady_clock::now();
+  std::string type = "?";  // the spec's "task" when it has one (a study's "training"), else the job's kind
   {
     TaskLease lease(store, o, task, cancel);
     auto job = configs.Get(task.job_id, kinds);
     auto spec = nlohmann::json::parse(task.spec_json, nullptr, false);
+    if (spec.is_object() && spec.contains("task") && spec.at("task").is_string()) {
+      type = spec.at("task").get<std::string>();
+    } else if (job) {
+      type = std::string((*job)->kind->Name());
+    }
     if (!job) {
       result = std::unexpected(job.error());
     } else if (spec.is_discarded()) {
@@ -121,8 +127,8 @@ void RunClaimedTask(Store& store, const JobKindRegistry& kinds, const TaskOption
     return;
   }
   const bool ok = result.has_value();
-  spdlog::info("event=task_end job={} task={} worker={} attempt={} ok={} seconds={:.3f}", task.job_id, task.key,
-               task.owner, task.attempts, ok,
+  spdlog::info("event=task_end job={} task={} type={} worker={} attempt={} ok={} seconds={:.3f}", task.job_id,
+               task.key, LogEscape(type), task.owner, task.attempts, ok,
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   const std::string text = ok ? DumpJson(*result) : DumpJson(ErrorJson(result.error()));
   if (!ok) {

@@ -8,12 +8,13 @@
 #include "mcts/rank.h"
 
 namespace ra::service {
-namespace {
 
 std::unexpected<Error> OverLimit(std::string field, std::string message) {
   Error e{ErrorKind::kLimit, "over_limit", std::move(message), {}, std::move(field)};
   return std::unexpected(std::move(e));
 }
+
+namespace {
 
 // A physical quantity must lie in [lo, hi] (units in `unit`).
 Status InRange(double v, double lo, double hi, const std::string& field, const char* unit) {
@@ -161,6 +162,7 @@ nlohmann::json LimitsJson(const JobLimits& l) {
           {"tune_budget", l.max_tune_evaluations},
           {"sim_steps_per_job", l.max_sim_steps},
           {"train_work_per_job", l.max_train_work},
+          {"study_work_per_job", l.max_study_work},
           {"track_points", l.max_track_points},
           {"replay_bytes", l.max_replay_bytes},
           {"artifact_bytes", l.max_artifact_bytes}};

@@ -25,6 +25,9 @@ struct DqnConfig;
 
 namespace ra::service {
 
+// 422 "over_limit" naming `field`, with a message that says what the estimate was.
+std::unexpected<Error> OverLimit(std::string field, std::string message);
+
 // Physical ranges and the track's memory; `prefix` names the config ("env", "dqn.env").
 Status CheckEnvSense(const sim::EnvConfig& env, const std::string& prefix, const JobLimits& limits);
 

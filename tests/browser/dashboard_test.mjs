@@ -258,6 +258,38 @@ async function main() {
     await page.waitForSelector(`tr[data-job="${jobId}"] .state-succeeded`);
   });
 
+  await step('a study job shows its agreement table and the study\'s SVGs', async () => {
+    const body = {
+      kind: 'study',
+      rewards: [{ name: 'survive', source: 'off_track ? 0 : 1' }, { name: 'center', source: 'off_track ? -100 : 1 - abs(d)' }],
+      study: {
+        speed_ladder: { axis: 'speed', levels: [10, 20] }, budget_ladder: { axis: 'iterations', levels: [5, 10] },
+        dqn_checkpoints: [1000, 2000], dqn_steps: 2000, train_seeds: 2, tracks: { count: 3 }, iterations: 10,
+        max_steps: 60, bootstrap: 100,
+      },
+    };
+    const queued = await page.evaluate(async (b) => {
+      const r = await fetch('/v1/jobs', { method: 'POST', body: JSON.stringify(b) });
+      return { status: r.status, body: await r.json() };
+    }, body);
+    expect(queued.status === 202, `study job queued: ${JSON.stringify(queued)}`);
+    await page.goto(`${base}/#/jobs/${queued.body.id}`);
+    await page.waitForSelector('#job-state .state-succeeded', { timeout: 120000 });
+    await page.waitForSelector('#study-table');
+    const rows = await page.locator('#study-table tbody tr').allTextContents();
+    // Two speed levels, the areas and the budget comparison, for the one rollout policy.
+    expect(rows.length === 4, `four agreement rows: ${rows}`);
+    expect(rows[0].includes('10 m/s') && rows[2].includes('areas'), `rows name the levels: ${rows}`);
+    await page.waitForFunction(() => {
+      const imgs = [...document.querySelectorAll('#study-plots img')];
+      return imgs.length === 2 && imgs.every((img) => img.complete && img.naturalWidth > 0);
+    }, null, { timeout: 30000 });
+    await page.locator('#study-table').scrollIntoViewIfNeeded();
+    await page.screenshot({ path: join(shots, '08-study.png'), fullPage: true });
+    await page.goto(`${base}/#/`);
+    await page.waitForSelector(`tr[data-job="${jobId}"] .state-succeeded`);
+  });
+
   await step('the page says "reconnecting" while the server is down and resumes', async () => {
     const port = server.port;
     await stopServer(server.child);

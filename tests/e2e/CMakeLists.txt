@@ -19,3 +19,10 @@ add_test(NAME e2e_worker_drain_pg
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/worker_drain_pg.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:rewardaudit>
           ${PROJECT_BINARY_DIR}/pg-test)
 set_tests_properties(e2e_worker_drain_pg PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 FIXTURES_REQUIRED pg)
+
+# A `study` job as tasks over two workers on the shared cluster, the helper SIGKILLed while
+# agents train; the result equals the SQLite run's whole in one process.
+add_test(NAME e2e_study_tasks_pg
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_tasks_pg.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:rewardaudit>
+          ${PROJECT_BINARY_DIR}/pg-test)
+set_tests_properties(e2e_study_tasks_pg PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 FIXTURES_REQUIRED pg)

@@ -1,2 +1,4 @@
-# The experiments' engine in experiments/: Kendall's τ, the ladder study's plots.
-ra_add_test(experiments_test SOURCES kendall_test.cc ladder_plots_test.cc DEPS ra_experiments)
+# The experiments' engine in experiments/: Kendall's τ, the ladder study's plots, the
+# ladder study as tasks and its config.
+ra_add_test(experiments_test SOURCES kendall_test.cc ladder_plots_test.cc ladder_study_tasks_test.cc
+  DEPS ra_experiments)

@@ -14,6 +14,7 @@
 
 #include "baselines/mpc_config.h"
 #include "dqn/dqn_config.h"
+#include "experiments/ranking_agreement/ladder_study.h"
 #include "mcts/ladder_config.h"
 #include "mcts/mcts_config.h"
 #include "mcts/rank.h"
@@ -49,6 +50,8 @@ const std::map<std::string, TableView>& Tables() {
     const sim::TrackSet rank_tracks{0, mcts::RankConfig{}.tracks};
     t["tracks"] = {config::MarkdownTable(sim::TrackSetFields(), rank_tracks),
                    config::OpenApiSchema(sim::TrackSetFields(), rank_tracks), "Tracks"};
+    t["study"] = {config::MarkdownTable(experiments::LadderStudyFields()),
+                  config::OpenApiSchema(experiments::LadderStudyFields()), "StudyConfig"};
     t["rank"] = {config::MarkdownTable(mcts::RankConfigFields()), config::OpenApiSchema(mcts::RankConfigFields()),
                  "JobRequest", false};
     return t;

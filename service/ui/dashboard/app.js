@@ -668,6 +668,33 @@
     return [h('h3', {}, `Ladder over ${ladder.axis}`), ...ladderTable(ladder), fig];
   }
 
+  // A study job: Kendall's τ-b between the MCTS and DQN orders per level and on the areas,
+  // for each rollout policy, and the study's SVGs (artifacts).
+  function studySection(job) {
+    const r = job.result || {};
+    const ci = (t) => (Array.isArray(t.tau_orders_ci95) ? `[${fixed(t.tau_orders_ci95[0], 2)}, ${fixed(t.tau_orders_ci95[1], 2)}]` : '—');
+    const order = (names) => (Array.isArray(names) ? names.join(' > ') : '—');
+    const row = (rollout, what, t) => h('tr', {}, h('td', {}, rollout), h('th', { scope: 'row' }, what),
+      h('td', {}, fixed(t.tau_orders, 2)), h('td', {}, ci(t)), h('td', {}, order(t.mcts_order)), h('td', {}, order(t.dqn_order)));
+    const body = h('tbody');
+    Object.entries(r.rollouts || {}).forEach(([rollout, side]) => {
+      (side.per_level || []).forEach((t) => body.append(row(rollout, `${t.speed} m/s`, t)));
+      if (side.areas) body.append(row(rollout, 'speed ladder areas', side.areas));
+      if (side.budget_areas) body.append(row(rollout, 'budget vs training steps', side.budget_areas));
+    });
+    const head = ['Rollouts', 'Level', 'τ-b', '95 % CI', 'MCTS order', 'DQN order'];
+    const table = h('table', { class: 'result', id: 'study-table' },
+      h('caption', {}, 'Agreement of the MCTS order with the trained agents\' order (bootstrap over tracks and seeds)'),
+      h('thead', {}, h('tr', {}, head.map((c) => h('th', { scope: 'col' }, c)))), body);
+    const plots = h('div', { id: 'study-plots' });
+    api('GET', `/v1/jobs/${encodeURIComponent(job.id)}/artifacts`).then(({ data }) => {
+      ((data && data.artifacts) || []).filter((a) => a.content_type === 'image/svg+xml').forEach((a) => plots.append(
+        plotFigure(`/v1/artifacts/${encodeURIComponent(a.id)}`,
+          `${a.name}: mean normalised steps per level, MCTS solid with a CI band, DQN dashed`, `${a.name}.`)));
+    }).catch(() => {});
+    return [h('h3', {}, 'Ranking agreement'), table, plots];
+  }
+
   function rankTable(result) {
     const head = ['Rank', 'Candidate', 'Mean steps', '95 % CI', 'Median', 'Success', 'Mean |d| (m)',
       'Mean |ψ| (rad)', 'Return', 'Episodes', 'vs next'];
@@ -756,6 +783,8 @@
       } else if (job.kind === 'train') {
         parts.push(h('h3', {}, 'Learning curve'),
           plotFigure(plotUrl(job.id, 'curve'), 'Episode steps and return over training steps, raw and smoothed', 'Learning curve.'));
+      } else if (job.kind === 'study') {
+        parts.push(...studySection(job));
       } else if (job.kind === 'mpc') {
         parts.push(h('h3', {}, 'MPC reference'),
           plotFigure(plotUrl(job.id, 'mpc'), 'Track with the MPC path, lateral offset and steering over time', 'MPC reference.'));

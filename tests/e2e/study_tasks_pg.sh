@@ -1,0 +1,139 @@
+#!/usr/bin/env bash
+# A `study` job as tasks on the shared PostgreSQL test cluster (CTest fixture pg): a server
+# that only serves and two workers; the study's MCTS episodes and its DQN trainings are
+# tasks both workers run; the worker that is not coordinating the job is SIGKILLed while
+# agents train (its task is claimed again once its lease lapses); the job succeeds, both
+# workers ran training tasks, and its result equals, apart from CPU times, the study run
+# whole in one worker process (`serve --db x.db --task-size 0`, SQLite).
+set -euo pipefail
+src=${1:?source dir}
+ra=${2:?rewardaudit binary}
+state=${3:?pg fixture state dir}
+here="$(cd "$(dirname "$0")" && pwd)"
+. "$here/free_port.sh"
+if [ ! -f "$state/url" ]; then echo "skipped: $(cat "$state/unavailable" 2>/dev/null || echo no cluster)"; exit 77; fi
+cluster=$(cat "$state/url")
+. "$state/cluster.env"
+db="study$$"
+"$bin/psql" -X -q "${cluster%/*}/postgres" -c "CREATE DATABASE $db" >/dev/null
+URL=${cluster%/*}/$db
+work=$(mktemp -d /tmp/ra-study.XXXXXX)
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done
+  "$bin/psql" -X -q "${cluster%/*}/postgres" -c "DROP DATABASE IF EXISTS $db WITH (FORCE)" >/dev/null 2>&1 || true
+  rm -rf "$work"
+}
+trap cleanup EXIT
+fail() { echo "FAIL: $*" >&2; for f in "$work"/*.log; do echo "--- $f" >&2; tail -15 "$f" >&2; done; exit 1; }
+json() { python3 -c "import json,sys; d=json.load(sys.stdin); print(eval(sys.argv[1]))" "$1"; }
+
+# start_server DB LOGNAME EXTRA... : sets $api once it answers.
+start_server() {
+  local db=$1 log=$2 port
+  shift 2
+  port=$(free_port)
+  "$ra" serve --db "$db" --port "$port" --lease 2 --heartbeat 0.25 --log-level info "$@" >"$work/$log.log" 2>&1 &
+  pids+=($!)
+  api="http://127.0.0.1:$port"
+  for _ in $(seq 150); do
+    curl -sf "$api/healthz" >/dev/null 2>&1 && return 0
+    sleep 0.1
+  done
+  fail "server on $db did not start"
+}
+
+# Three rewards inline; two speed levels and a budget level not reused give 3 × 3 × 2 = 18
+# agents of 2 000–6 000 training steps.
+submit() {
+  curl -sS --fail-with-body "$1/v1/jobs" -d '{"kind": "study",
+    "rewards": [{"name": "survival", "source": "off_track ? 0 : 1"},
+                {"name": "centering", "source": "off_track ? -100 : 1 - abs(d)"},
+                {"name": "leaving_pays", "source": "off_track ? 100 : 0"}],
+    "study": {"speed_ladder": {"axis": "speed", "levels": [10, 20]},
+              "budget_ladder": {"axis": "iterations", "levels": [5, 10]},
+              "dqn_checkpoints": [2000, 6000], "dqn_steps": 6000, "train_seeds": 2,
+              "tracks": {"seed": 7, "count": 4}, "iterations": 20, "max_steps": 100, "bootstrap": 100}}' |
+    json 'd["id"]'
+}
+
+wait_final() {
+  for _ in $(seq 40); do
+    local body
+    body=$(curl -sS "$1/v1/jobs/$2?wait=30")
+    case $(echo "$body" | json 'd["state"]') in succeeded|failed|cancelled) echo "$body"; return 0 ;; esac
+  done
+  fail "job $2 never finished"
+}
+
+# The whole result without CPU and wall times.
+study_result() {
+  python3 -c '
+import json, sys
+def strip(v):
+    if isinstance(v, dict):
+        return {k: strip(x) for k, x in v.items() if not (k.endswith("cpu_s") or k.endswith("wall_s"))}
+    if isinstance(v, list):
+        return [strip(x) for x in v]
+    return v
+print(json.dumps(strip(json.load(sys.stdin)["result"]), sort_keys=True))'
+}
+
+start_server "$URL" server --workers 0
+API=$api
+for w in a b; do
+  "$ra" worker --db "$URL" --worker-id "study-$w" --lease 2 --heartbeat 0.25 --job-threads 1 --task-size 2 \
+    >"$work/worker-$w.log" 2>&1 &
+  pids+=($!)
+  eval "pid_$w=$!"
+done
+for _ in $(seq 100); do
+  [ "$(curl -sS "$API/v1/workers" | json 'd["count"]')" = 2 ] && break
+  sleep 0.1
+done
+
+JOB=$(submit "$API")
+echo "study job $JOB"
+# The coordinator is the worker running the job; once trainings have started (the MCTS
+# ladders are a few per cent of the estimated work) and the helper has run a training
+# task, SIGKILL the helper.
+helper=""
+for _ in $(seq 600); do
+  coordinator=$(curl -sS "$API/v1/workers" | json '" ".join(w["id"] for w in d["workers"] if w["running"] > 0)')
+  if [ "$coordinator" = study-a ]; then helper=b; elif [ "$coordinator" = study-b ]; then helper=a; fi
+  if [ -n "$helper" ] && grep -q "event=task_end job=$JOB .*type=training" "$work/worker-$helper.log"; then break; fi
+  helper=""
+  sleep 0.05
+done
+[ -n "$helper" ] || fail "the helper never ran a training task"
+victim=$(eval echo "\$pid_$helper")
+kill -9 "$victim"
+echo "SIGKILLed helper study-$helper (pid $victim) at progress $(curl -sS "$API/v1/jobs/$JOB" | json 'd["progress"]')"
+
+final=$(wait_final "$API" "$JOB")
+[ "$(echo "$final" | json 'd["state"]')" = succeeded ] || fail "job ended $(echo "$final" | json 'd["state"], d["error"]')"
+[ "$(echo "$final" | json 'd["attempts"]')" = 1 ] || fail "the coordinator's job was re-run"
+for w in a b; do
+  n=$(grep -c "event=task_end job=$JOB .*type=training" "$work/worker-$w.log" || true)
+  e=$(grep -c "event=task_end job=$JOB .*type=episodes" "$work/worker-$w.log" || true)
+  echo "worker study-$w ran ${n:-0} training and ${e:-0} episode tasks"
+  [ "${n:-0}" -gt 0 ] || fail "worker study-$w ran no training task"
+done
+# The helper died holding a training task (it claims the next as soon as one ends): once
+# that task's lease lapsed the coordinator ran it again.
+coord=$([ "$helper" = a ] && echo b || echo a)
+grep -q "event=task_end job=$JOB .*type=training .*attempt=2 ok=true" "$work/worker-$coord.log" ||
+  fail "no training task was claimed again after the helper died"
+arts=$(curl -sS "$API/v1/jobs/$JOB/artifacts" | json '" ".join(sorted(a["name"] for a in d["artifacts"]))')
+[ "$arts" = "budget.svg ladder_random.svg results.md" ] || fail "artifacts: $arts"
+pg_result=$(echo "$final" | study_result)
+
+start_server "$work/x.db" sqlite --task-size 0
+SQ=$api
+sq_result=$(wait_final "$SQ" "$(submit "$SQ")" | study_result)
+[ "$pg_result" = "$sq_result" ] || fail "results differ:
+postgresql: $pg_result
+sqlite:     $sq_result"
+echo "results equal apart from CPU times: τ on the areas $(echo "$pg_result" |
+  python3 -c 'import json,sys; print(json.load(sys.stdin)["speed_ladder"]["areas"])' | head -c 200)"
+echo "PASS"
