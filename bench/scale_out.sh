@@ -9,7 +9,10 @@
 #   defaults:           build/rewardaudit  4  64  20000
 # Set RA_PG_FSYNC=on for a durable cluster (the default here, unlike the tests);
 # RA_BENCH_TRACKS tracks per job (10); RA_BENCH_TASK_SIZE episodes per task (5; 0 = each
-# job whole on one worker, the pre-task behaviour).
+# job whole on one worker, the pre-task behaviour); RA_BENCH_KIND=study times study jobs
+# instead (the five paper rewards, 2 speeds, 2 training seeds: 30 DQN agents of 10–20 k
+# steps, each a task, beside the MCTS ladders' episode tasks).
+# Only the throughput part: RA_BENCH_CLAIMS=0.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(dirname "$here")
@@ -19,6 +22,7 @@ claimers=${3:-64}
 tasks=${4:-20000}
 tracks=${RA_BENCH_TRACKS:-10}
 task_size=${RA_BENCH_TASK_SIZE:-5}
+kind=${RA_BENCH_KIND:-rank}
 export RA_PG_FSYNC=${RA_PG_FSYNC:-on}
 . "$root/tests/e2e/free_port.sh"
 work=$(mktemp -d /tmp/ra-bench.XXXXXX)
@@ -53,9 +57,19 @@ run_batch() {
   done
   local list=()
   for j in $(seq "$jobs"); do
-    list+=("$(curl -sS "$api/v1/jobs" -H 'Content-Type: application/json' -d "{\"kind\": \"rank\",
-      \"rewards\": [$ids], \"tracks\": {\"seed\": $((j * 100)), \"count\": $tracks},
-      \"mcts\": {\"iterations\": 200, \"depth\": 25}, \"env\": {\"max_steps\": 300}, \"references\": false}" | json 'd["id"]')")
+    local body
+    if [ "$kind" = study ]; then
+      body="{\"kind\": \"study\", \"rewards\": [$ids], \"study\": {
+        \"speed_ladder\": {\"axis\": \"speed\", \"levels\": [10, 30]},
+        \"budget_ladder\": {\"axis\": \"iterations\", \"levels\": [5, 20]},
+        \"dqn_checkpoints\": [10000, 20000], \"dqn_steps\": 20000, \"train_seeds\": 2,
+        \"tracks\": {\"seed\": $((j * 100)), \"count\": $tracks}, \"iterations\": 20, \"max_steps\": 300,
+        \"bootstrap\": 200}}"
+    else
+      body="{\"kind\": \"rank\", \"rewards\": [$ids], \"tracks\": {\"seed\": $((j * 100)), \"count\": $tracks},
+        \"mcts\": {\"iterations\": 200, \"depth\": 25}, \"env\": {\"max_steps\": 300}, \"references\": false}"
+    fi
+    list+=("$(curl -sS "$api/v1/jobs" -H 'Content-Type: application/json' -d "$body" | json 'd["id"]')")
   done
   local start end workers=()
   start=$(date +%s.%N)
@@ -71,7 +85,9 @@ run_batch() {
       body=$(curl -sS "$api/v1/jobs/$id?wait=30")
       case $(echo "$body" | json 'd["state"]') in failed|cancelled) echo "job $id failed: $body" >&2; exit 1 ;; esac
     done
-    cpu=$(python3 -c "print($cpu + $(echo "$body" | json 'd["result"]["candidate_cpu_s"]'))")
+    local job_cpu='d["result"]["candidate_cpu_s"]'
+    [ "$kind" = study ] && job_cpu='d["result"]["compute"]["total_cpu_s"]'
+    cpu=$(python3 -c "print($cpu + $(echo "$body" | json "$job_cpu"))")
   done
   end=$(date +%s.%N)
   for w in "${workers[@]}"; do kill -TERM "$w"; done
@@ -80,7 +96,7 @@ run_batch() {
   python3 -c "print(f'{$end - $start:.2f} {$cpu:.2f}')" > "$work/batch$n"
 }
 
-echo "jobs=$jobs tracks=$tracks task_size=$task_size; load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "kind=$kind jobs=$jobs tracks=$tracks task_size=$task_size; load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 run_batch 1
 run_batch 2
 read -r wall1 cpu1 < "$work/batch1"
@@ -93,6 +109,7 @@ print(f"throughput 2 workers: {jobs} jobs in {w2:.2f} s wall = {jobs / w2:.3f} j
 print(f"ratio 2 vs 1 workers: {w1 / w2:.2f}x")
 PY
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
+[ "${RA_BENCH_CLAIMS:-1}" = 0 ] && exit 0
 "$psql_bin" -X -q "$admin" -c "CREATE DATABASE bench_claims" >/dev/null
 "$root/build/bench/bench_claims" --db "${base%/*}/bench_claims" --claimers "$claimers" --tasks "$tasks"
 "$psql_bin" -X -q "$admin" -c "CREATE DATABASE bench_claims_jobs" >/dev/null

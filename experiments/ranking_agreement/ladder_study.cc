@@ -176,14 +176,24 @@ Status TrainAndEvaluate(const LadderStudyArgs& a, const std::vector<StudyReward>
     const int now = done.fetch_add(n) + n;
     if (bar) bar(static_cast<double>(now) / static_cast<double>(units.size()));
   };
+  // Longest trainings first (tasks are claimed in order): the batch then ends with short
+  // ones, so no worker idles long beside the last one. Outcomes are put back in unit order.
+  std::vector<std::size_t> order(units.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t x, std::size_t y) { return units[x].config.steps > units[y].config.steps; });
+  std::vector<TrainingUnit> longest_first;
+  for (std::size_t k : order) longest_first.push_back(units[k]);
   RunControl control;
   control.cancel = executors.cancel;
-  RA_ASSIGN_OR_RETURN(auto agents, executors.trainings
-                                       ? executors.trainings(units, units_done)
-                                       : RunTrainingUnitsHere(specs, units, a.threads, units_done, control));
-  if (agents.size() != units.size()) {
+  RA_ASSIGN_OR_RETURN(auto sorted_agents,
+                      executors.trainings ? executors.trainings(longest_first, units_done)
+                                          : RunTrainingUnitsHere(specs, longest_first, a.threads, units_done, control));
+  if (sorted_agents.size() != units.size()) {
     return MakeError(ErrorKind::kInternal, "bad_trainings", "the executor returned a different number of agents");
   }
+  std::vector<TrainedAgent> agents(units.size());
+  for (std::size_t k = 0; k < order.size(); ++k) agents[order[k]] = std::move(sorted_agents[k]);
   std::size_t i = 0;
   for (std::size_t l = 0; l < levels.size(); ++l) {
     LevelScores scores;
