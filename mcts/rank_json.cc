@@ -12,19 +12,6 @@ namespace {
 
 using C = RankConfig;
 
-config::Field<C> TracksField() {
-  auto f = config::MakeField<C>("tracks", config::FieldType::kObject, "", {},
-                                "the evaluation tracks `{seed, count}`, shared by every candidate");
-  f.range_text = "object: Tracks; count 1–" + std::to_string(kMaxTracks) + ", seed < 2^62";
-  f.schema = {{"$ref", "#/components/schemas/Tracks"}};
-  f.get = [](const C& c) { return sim::TracksJson(c.seed0, c.tracks); };
-  f.read = [](C& c, JsonReader& r) -> Status {
-    const nlohmann::json* v = r.Child("tracks");
-    return v ? sim::ReadTracks(*v, c.seed0, c.tracks) : Status{};
-  };
-  return f;
-}
-
 config::Field<C> LadderField() {
   auto f = config::MakeField<C>("ladder", config::FieldType::kObject, "", {},
                                 "sweep one axis over levels (docs/mcts.md \"Ladders\"); absent: no ladder");
@@ -51,7 +38,8 @@ const config::Table<RankConfig>& RankConfigFields() {
       config::Nested("mcts", &C::mcts, [](const MctsConfig& m) { return ToJson(m); },
                      [](const nlohmann::json& j, const MctsConfig& b) { return MctsConfigFromJson(j, b); },
                      "MctsConfig", "the planner that maximises each candidate's reward"),
-      TracksField(),
+      sim::TracksField(&C::seed0, &C::tracks, "count 1–" + std::to_string(kMaxTracks) + ", seed < 2^62",
+                       "the evaluation tracks `{seed, count}`, shared by every candidate"),
       config::Bool("adaptive", &C::adaptive, "successive elimination on paired differences"),
       config::Integer("adaptive_round", &C::adaptive_round, "episodes", config::In(2, kMaxTracks),
                       "episodes per candidate per adaptive round"),

@@ -42,19 +42,6 @@ config::Field<C> LadderField(const std::string& name, mcts::LadderConfig C::*m, 
       "LadderRequest", std::move(doc));
 }
 
-config::Field<C> TracksField() {
-  auto f = config::MakeField<C>("tracks", config::FieldType::kObject, "", {},
-                                "the evaluation tracks `{seed, count}`: every MCTS level and every agent's evaluation");
-  f.range_text = "object: Tracks; count 2–10000";
-  f.schema = {{"$ref", "#/components/schemas/Tracks"}};
-  f.get = [](const C& c) { return sim::TracksJson(c.seed0, c.tracks); };
-  f.read = [](C& c, JsonReader& r) -> Status {
-    const nlohmann::json* v = r.Child("tracks");
-    return v ? sim::ReadTracks(*v, c.seed0, c.tracks) : Status{};
-  };
-  return f;
-}
-
 config::Field<C> CheckpointsField() {
   auto f = config::MakeField<C>("dqn_checkpoints", config::FieldType::kArray, "steps", {},
                                 "training budgets of the learning-speed side, increasing, each ≥ 1000");
@@ -179,7 +166,8 @@ const config::Table<LadderStudyArgs>& LadderStudyFields() {
         CheckpointsField(),
         config::Number("budget_speed", &C::budget_speed, "m/s", config::InLoOpen(0, 100),
                        "speed of the budget comparison"),
-        TracksField(),
+        sim::TracksField(&C::seed0, &C::tracks, "count 2–10000",
+                         "the evaluation tracks `{seed, count}`: every MCTS level and every agent's evaluation"),
         config::Integer("dqn_steps", &C::dqn_steps, "steps", config::In(1000, static_cast<double>(dqn::kMaxSteps)),
                         "training steps of every agent on the speed ladder"),
         config::Integer("train_seeds", &C::train_seeds, "", config::In(2, 20), "agents per reward and level"),

@@ -5,7 +5,10 @@
 #include <fmt/format.h>
 
 #include "dqn/dqn_config.h"
+#include "experiments/ranking_agreement/ladder_study.h"
+#include "mcts/ladder.h"
 #include "mcts/rank.h"
+#include "service/jobs/job_kind.h"
 
 namespace ra::service {
 
@@ -150,6 +153,60 @@ Status CheckDqnWork(const dqn::DqnConfig& d, int eval_tracks, int eval_max_steps
                                  "of {} bytes", d.replay_capacity, replay, limits.max_replay_bytes));
   }
   return {};
+}
+
+double LadderSimSteps(const mcts::RankConfig& rank, int candidates) {
+  double steps = 0;
+  for (double level : rank.ladder->levels) steps += RankSimSteps(mcts::LevelConfig(rank, level), candidates);
+  return steps;
+}
+
+Status CheckStudyWork(const experiments::LadderStudyArgs& a, int rewards, const JobLimits& limits) {
+  RA_TRY(CapAt(a.tracks, limits.max_tracks, "study.tracks.count"));
+  RA_TRY(CapAt(a.iterations, limits.max_iterations, "study.iterations"));
+  for (double level : a.budget_ladder.levels) {
+    RA_TRY(CapAt(static_cast<int>(level), limits.max_iterations, "study.budget_ladder.levels"));
+  }
+  RA_TRY(CapAt(a.max_steps, limits.max_episode_steps, "study.max_steps"));
+  RA_TRY(CapAt(a.dqn_steps, limits.max_train_steps, "study.dqn_steps"));
+  RA_TRY(CapAt(a.dqn_checkpoints.back(), limits.max_train_steps, "study.dqn_checkpoints"));
+  double sim_steps = 0;
+  for (mcts::RolloutPolicy r : a.rollouts) {
+    for (bool budget : {false, true}) {
+      const mcts::RankConfig rank = experiments::StudyRankConfig(a, r, budget);
+      for (double level : rank.ladder->levels) {
+        RA_TRY(CheckEnvSense(mcts::LevelConfig(rank, level).env, budget ? "study.budget_speed" : "study.speed_ladder",
+                             limits));
+      }
+      sim_steps += LadderSimSteps(rank, rewards);
+    }
+  }
+  if (sim_steps > limits.max_sim_steps) {
+    return OverLimit("study.tracks.count",
+                     fmt::format("the MCTS ladders would take about {:.3g} simulator steps ({} rewards × {} tracks × "
+                                 "{} rollout policies × both ladders), over this server's cap of {:.3g} "
+                                 "(--max-sim-steps); lower tracks.count, iterations, max_steps or the levels",
+                                 sim_steps, rewards, a.tracks, a.rollouts.size(), limits.max_sim_steps));
+  }
+  RA_ASSIGN_OR_RETURN(auto levels, experiments::StudyDqnLevels(a));
+  double work = 0;
+  for (const auto& level : levels) {
+    if (auto s = CheckDqnWork(level.config, a.tracks, a.max_steps, limits); !s) {
+      // One agent over the train job's cap: say which of the study's fields made it.
+      Error e = s.error();
+      e.field = level.budget < 0 ? "study.dqn_steps" : "study.dqn_checkpoints";
+      e.message = "one agent (" + level.label + "): " + e.message;
+      return std::unexpected(std::move(e));
+    }
+    work += DqnWork(level.config, a.tracks, a.max_steps) * rewards * a.train_seeds;
+  }
+  if (work <= limits.max_study_work) return {};
+  return OverLimit("study.train_seeds",
+                   fmt::format("the trainings would take about {:.3g} multiply-adds ({} agents: {} rewards × {} "
+                               "train_seeds × {} levels), over this server's cap of {:.3g} (--max-study-work); "
+                               "lower train_seeds, dqn_steps, dqn_checkpoints or the levels",
+                               work, static_cast<std::size_t>(rewards * a.train_seeds) * levels.size(), rewards,
+                               a.train_seeds, levels.size(), limits.max_study_work));
 }
 
 nlohmann::json LimitsJson(const JobLimits& l) {

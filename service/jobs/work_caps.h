@@ -22,6 +22,9 @@ struct RankConfig;
 namespace ra::dqn {
 struct DqnConfig;
 }
+namespace ra::experiments {
+struct LadderStudyArgs;
+}
 
 namespace ra::service {
 
@@ -42,6 +45,14 @@ Status CheckRankWork(const mcts::RankConfig& rank, int candidates, const JobLimi
 // Multiply-adds of training and evaluating the network, and the replay buffer's bytes.
 double DqnWork(const dqn::DqnConfig& dqn, int eval_tracks, int eval_max_steps);
 Status CheckDqnWork(const dqn::DqnConfig& dqn, int eval_tracks, int eval_max_steps, const JobLimits& limits);
+
+// Simulator steps of one ladder's ranking, summed over its levels (rank.ladder set).
+double LadderSimSteps(const mcts::RankConfig& rank, int candidates);
+
+// A study job (study_job.cc): the single-field caps, the MCTS ladders of every rollout
+// policy within max_sim_steps, each agent within max_train_work, all agents together
+// within max_study_work. Errors name `study.<field>`.
+Status CheckStudyWork(const experiments::LadderStudyArgs& study, int rewards, const JobLimits& limits);
 
 // The caps, for GET /v1/limits.
 nlohmann::json LimitsJson(const JobLimits& limits);

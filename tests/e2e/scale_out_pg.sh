@@ -10,39 +10,13 @@
 set -euo pipefail
 src=${1:?source dir}
 ra=${2:?rewardaudit binary}
-here="$(cd "$(dirname "$0")" && pwd)"
-. "$here/free_port.sh"
-work=$(mktemp -d /tmp/ra-scale-out.XXXXXX)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done
-  bash "$src/tests/pg/pg_cluster.sh" stop "$work/pg" || true
-  rm -rf "$work"
-}
-trap cleanup EXIT
-fail() { echo "FAIL: $*" >&2; for f in "$work"/*.log; do echo "--- $f" >&2; tail -15 "$f" >&2; done; exit 1; }
+. "$src/tests/e2e/pg_e2e.sh"
+e2e_init scale-out
+on_exit+=("bash \"$src/tests/pg/pg_cluster.sh\" stop \"$work/pg\"")
 
 bash "$src/tests/pg/pg_cluster.sh" start "$work/pg"
 if [ ! -f "$work/pg/url" ]; then echo "skipped: $(cat "$work/pg/unavailable")"; exit 77; fi
 URL=$(cat "$work/pg/url")
-
-json() { python3 -c "import json,sys; d=json.load(sys.stdin); print(eval(sys.argv[1]))" "$1"; }
-
-# start_server DB LOGNAME EXTRA... : starts a server, sets $api once it answers. (Not in a
-# $(…) subshell: its pid must reach the cleanup's list.)
-start_server() {
-  local db=$1 log=$2 port
-  shift 2
-  port=$(free_port)
-  "$ra" serve --db "$db" --port "$port" --lease 2 --heartbeat 0.25 --log-level info "$@" >"$work/$log.log" 2>&1 &
-  pids+=($!)
-  api="http://127.0.0.1:$port"
-  for _ in $(seq 150); do
-    curl -sf "$api/healthz" >/dev/null 2>&1 && return 0
-    sleep 0.1
-  done
-  fail "server on $db did not start"
-}
 
 # submit API: registers the paper rewards and submits the rank job; prints its id.
 submit() {
@@ -56,30 +30,6 @@ submit() {
   curl -sS --fail-with-body "$api/v1/jobs" -H 'Content-Type: application/json' -d "{
     \"kind\": \"rank\", \"rewards\": [$ids], \"tracks\": {\"seed\": 3, \"count\": 10},
     \"mcts\": {\"iterations\": 200, \"depth\": 25}, \"env\": {\"max_steps\": 300}}" | json 'd["id"]'
-}
-
-# wait_final API ID: the job's JSON once final.
-wait_final() {
-  for _ in $(seq 20); do
-    local body
-    body=$(curl -sS "$1/v1/jobs/$2?wait=30")
-    case $(echo "$body" | json 'd["state"]') in succeeded|failed|cancelled) echo "$body"; return 0 ;; esac
-  done
-  fail "job $2 never finished"
-}
-
-# The whole result without timings (wall and CPU seconds, anywhere in it).
-ranking() {
-  python3 -c '
-import json, sys
-drop = ("wall_s", "cpu_s", "seconds", "episodes_per_s", "steps_per_s")
-def strip(v):
-    if isinstance(v, dict):
-        return {k: strip(x) for k, x in v.items() if not any(k.endswith(s) for s in drop)}
-    if isinstance(v, list):
-        return [strip(x) for x in v]
-    return v
-print(json.dumps(strip(json.load(sys.stdin)["result"]), sort_keys=True))'
 }
 
 start_server "$URL" server --workers 0
@@ -129,7 +79,7 @@ python3 -c "import sys; sys.exit(0 if $lag < 3 else 1)" || fail "the long poll a
 [ "$(echo "$final" | json 'd["state"]')" = succeeded ] || fail "job ended $(echo "$final" | json 'd["state"], d["error"]')"
 [ "$(echo "$final" | json 'd["crashes"]')" = 1 ] || fail "crashes != 1"
 [ "$(curl -sS "$API/v1/workers" | json 'd["count"]')" = 1 ] || fail "the killed worker is still listed"
-pg_ranking=$(echo "$final" | ranking)
+pg_ranking=$(echo "$final" | result_without_timings)
 # Both workers ran tasks of this job (the victim before it died).
 for w in a b; do
   n=$(grep -c "event=task_end job=$JOB " "$work/worker-$w.log" || true)
@@ -141,7 +91,7 @@ done
 start_server "$work/x.db" sqlite --task-size 0
 SQ=$api
 SJOB=$(submit "$SQ")
-sq_ranking=$(wait_final "$SQ" "$SJOB" | ranking)
+sq_ranking=$(wait_final "$SQ" "$SJOB" | result_without_timings)
 [ "$pg_ranking" = "$sq_ranking" ] || fail "results differ:
 postgresql: $pg_ranking
 sqlite:     $sq_ranking"

@@ -9,39 +9,9 @@ set -euo pipefail
 src=${1:?source dir}
 ra=${2:?rewardaudit binary}
 state=${3:?pg fixture state dir}
-here="$(cd "$(dirname "$0")" && pwd)"
-. "$here/free_port.sh"
-if [ ! -f "$state/url" ]; then echo "skipped: $(cat "$state/unavailable" 2>/dev/null || echo no cluster)"; exit 77; fi
-cluster=$(cat "$state/url")
-. "$state/cluster.env"
-db="study$$"
-"$bin/psql" -X -q "${cluster%/*}/postgres" -c "CREATE DATABASE $db" >/dev/null
-URL=${cluster%/*}/$db
-work=$(mktemp -d /tmp/ra-study.XXXXXX)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done
-  "$bin/psql" -X -q "${cluster%/*}/postgres" -c "DROP DATABASE IF EXISTS $db WITH (FORCE)" >/dev/null 2>&1 || true
-  rm -rf "$work"
-}
-trap cleanup EXIT
-fail() { echo "FAIL: $*" >&2; for f in "$work"/*.log; do echo "--- $f" >&2; tail -15 "$f" >&2; done; exit 1; }
-json() { python3 -c "import json,sys; d=json.load(sys.stdin); print(eval(sys.argv[1]))" "$1"; }
-
-# start_server DB LOGNAME EXTRA... : sets $api once it answers.
-start_server() {
-  local db=$1 log=$2 port
-  shift 2
-  port=$(free_port)
-  "$ra" serve --db "$db" --port "$port" --lease 2 --heartbeat 0.25 --log-level info "$@" >"$work/$log.log" 2>&1 &
-  pids+=($!)
-  api="http://127.0.0.1:$port"
-  for _ in $(seq 150); do
-    curl -sf "$api/healthz" >/dev/null 2>&1 && return 0
-    sleep 0.1
-  done
-  fail "server on $db did not start"
-}
+. "$src/tests/e2e/pg_e2e.sh"
+e2e_init study
+fixture_database "$state" "study$$"
 
 # Three rewards inline; two speed levels and a budget level not reused give 3 × 3 × 2 = 18
 # agents of 2 000–6 000 training steps.
@@ -55,28 +25,6 @@ submit() {
               "dqn_checkpoints": [2000, 6000], "dqn_steps": 6000, "train_seeds": 2,
               "tracks": {"seed": 7, "count": 4}, "iterations": 20, "max_steps": 100, "bootstrap": 100}}' |
     json 'd["id"]'
-}
-
-wait_final() {
-  for _ in $(seq 40); do
-    local body
-    body=$(curl -sS "$1/v1/jobs/$2?wait=30")
-    case $(echo "$body" | json 'd["state"]') in succeeded|failed|cancelled) echo "$body"; return 0 ;; esac
-  done
-  fail "job $2 never finished"
-}
-
-# The whole result without CPU and wall times.
-study_result() {
-  python3 -c '
-import json, sys
-def strip(v):
-    if isinstance(v, dict):
-        return {k: strip(x) for k, x in v.items() if not (k.endswith("cpu_s") or k.endswith("wall_s"))}
-    if isinstance(v, list):
-        return [strip(x) for x in v]
-    return v
-print(json.dumps(strip(json.load(sys.stdin)["result"]), sort_keys=True))'
 }
 
 start_server "$URL" server --workers 0
@@ -110,7 +58,7 @@ victim=$(eval echo "\$pid_$helper")
 kill -9 "$victim"
 echo "SIGKILLed helper study-$helper (pid $victim) at progress $(curl -sS "$API/v1/jobs/$JOB" | json 'd["progress"]')"
 
-final=$(wait_final "$API" "$JOB")
+final=$(wait_final "$API" "$JOB" 40)
 [ "$(echo "$final" | json 'd["state"]')" = succeeded ] || fail "job ended $(echo "$final" | json 'd["state"], d["error"]')"
 [ "$(echo "$final" | json 'd["attempts"]')" = 1 ] || fail "the coordinator's job was re-run"
 for w in a b; do
@@ -126,11 +74,11 @@ grep -q "event=task_end job=$JOB .*type=training .*attempt=2 ok=true" "$work/wor
   fail "no training task was claimed again after the helper died"
 arts=$(curl -sS "$API/v1/jobs/$JOB/artifacts" | json '" ".join(sorted(a["name"] for a in d["artifacts"]))')
 [ "$arts" = "budget.svg ladder_random.svg results.md" ] || fail "artifacts: $arts"
-pg_result=$(echo "$final" | study_result)
+pg_result=$(echo "$final" | result_without_timings)
 
 start_server "$work/x.db" sqlite --task-size 0
 SQ=$api
-sq_result=$(wait_final "$SQ" "$(submit "$SQ")" | study_result)
+sq_result=$(wait_final "$SQ" "$(submit "$SQ")" 40 | result_without_timings)
 [ "$pg_result" = "$sq_result" ] || fail "results differ:
 postgresql: $pg_result
 sqlite:     $sq_result"

@@ -8,24 +8,9 @@ set -euo pipefail
 src=${1:?source dir}
 ra=${2:?rewardaudit binary}
 state=${3:?pg fixture state dir}
-here="$(cd "$(dirname "$0")" && pwd)"
-. "$here/free_port.sh"
-if [ ! -f "$state/url" ]; then echo "skipped: $(cat "$state/unavailable" 2>/dev/null || echo no cluster)"; exit 77; fi
-cluster=$(cat "$state/url")
-. "$state/cluster.env"
-db="drain$$"
-"$bin/psql" -X -q "${cluster%/*}/postgres" -c "CREATE DATABASE $db" >/dev/null
-URL=${cluster%/*}/$db
-work=$(mktemp -d /tmp/ra-drain.XXXXXX)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done
-  "$bin/psql" -X -q "${cluster%/*}/postgres" -c "DROP DATABASE IF EXISTS $db WITH (FORCE)" >/dev/null 2>&1 || true
-  rm -rf "$work"
-}
-trap cleanup EXIT
-fail() { echo "FAIL: $*" >&2; for f in "$work"/*.log; do echo "--- $f" >&2; tail -15 "$f" >&2; done; exit 1; }
-json() { python3 -c "import json,sys; d=json.load(sys.stdin); print(eval(sys.argv[1]))" "$1"; }
+. "$src/tests/e2e/pg_e2e.sh"
+e2e_init drain
+fixture_database "$state" "drain$$"
 
 port=$(free_port)
 "$ra" serve --db "$URL" --workers 0 --port "$port" --log-level warn >"$work/serve.log" 2>&1 &
