@@ -109,6 +109,8 @@ Result<AbandonedJob> Abandon(Connection& c, const std::string& id, const std::st
                       {Text(JobStateName(out.state)), Int(out.crashes), Text(cause),
                        TextOrNull(fail ? CrashedError(out.crashes, cause) : ""), Text(fail ? "true" : "false"),
                        TextOrNull(fail ? now : ""), Text(now), Text(id)}));
+  // Failed for good: no coordinator will merge its tasks (a re-queued job keeps them).
+  if (fail) RA_TRY(c.Exec("DELETE FROM tasks WHERE job_id = $1", {Text(id)}));
   return out;
 }
 

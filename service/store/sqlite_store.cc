@@ -644,6 +644,8 @@ class SqliteStore final : public Store {
     u.Bind(5, std::int64_t{fail}).Bind(6, std::int64_t{fail});
     u.BindTextOrNull(7, fail ? now : std::string()).Bind(8, now).Bind(9, id);
     RA_TRY(u.Run());
+    // Failed for good: no coordinator will merge its tasks (a re-queued job keeps them).
+    if (fail) RA_TRY(sqlite::DeleteTasks(c, id));
     return out;
   }
 

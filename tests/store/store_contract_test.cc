@@ -424,6 +424,30 @@ TEST_P(StoreContract, TasksAreAddedOnceClaimedInOrderOnlyWhileTheirJobRunsAndFin
   EXPECT_EQ(store_->CountTasks(job->id)->total, 0);
 }
 
+// A job whose coordinator is lost keeps its tasks while it is re-queued (the next one
+// keeps the done ones), and drops them once it fails for good.
+TEST_P(StoreContract, AJobFailedByLostLeasesDropsItsTasksARequeuedOneKeepsThem) {
+  auto job = store_->InsertJob(Job(), 10);
+  ASSERT_TRUE(job);
+  ASSERT_TRUE(store_->ClaimNextJob(LeaseRequest{"coord-1", 30})->has_value());
+  ASSERT_TRUE(store_->AddTasks(job->id, Tasks(3)));
+  auto t = store_->ClaimTask({job->id, "w1", 30, 3});
+  ASSERT_TRUE(t && t->has_value());
+  ASSERT_TRUE(store_->FinishTask(job->id, (*t)->key, true, "{}"));
+  auto first = store_->AbandonLease("coord-1", "worker lost", 2);
+  ASSERT_TRUE(first && first->has_value());
+  EXPECT_EQ((*first)->state, JobState::kQueued);
+  EXPECT_EQ(store_->CountTasks(job->id)->total, 3);
+  EXPECT_EQ(store_->CountTasks(job->id)->done, 1);
+  ASSERT_TRUE(store_->ClaimNextJob(LeaseRequest{"coord-2", 0.2})->has_value());
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  auto expired = store_->ExpireLeases(2);
+  ASSERT_TRUE(expired);
+  ASSERT_EQ(expired->size(), 1u);
+  EXPECT_EQ((*expired)[0].state, JobState::kFailed);
+  EXPECT_EQ(store_->CountTasks(job->id)->total, 0);
+}
+
 TEST_P(StoreContract, EightConcurrentClaimersNeverShareATask) {
   constexpr int kTasks = 240, kClaimers = 8;
   auto a = store_->InsertJob(Job(), 10);
