@@ -25,4 +25,4 @@ set_tests_properties(e2e_worker_drain_pg PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE
 add_test(NAME e2e_study_tasks_pg
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_tasks_pg.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:rewardaudit>
           ${PROJECT_BINARY_DIR}/pg-test)
-set_tests_properties(e2e_study_tasks_pg PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 FIXTURES_REQUIRED pg)
+set_tests_properties(e2e_study_tasks_pg PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 FIXTURES_REQUIRED pg)

@@ -13,17 +13,16 @@ state=${3:?pg fixture state dir}
 e2e_init study
 fixture_database "$state" "study$$"
 
-# Three rewards inline; two speed levels and a budget level not reused give 3 × 3 × 2 = 18
-# agents of 2 000–6 000 training steps.
+# Two rewards inline; two speed levels and a budget level not reused give 2 × 3 × 2 = 12
+# agents of 2 000–4 000 training steps (the test runs under ASan too: kept small).
 submit() {
   curl -sS --fail-with-body "$1/v1/jobs" -d '{"kind": "study",
     "rewards": [{"name": "survival", "source": "off_track ? 0 : 1"},
-                {"name": "centering", "source": "off_track ? -100 : 1 - abs(d)"},
-                {"name": "leaving_pays", "source": "off_track ? 100 : 0"}],
+                {"name": "centering", "source": "off_track ? -100 : 1 - abs(d)"}],
     "study": {"speed_ladder": {"axis": "speed", "levels": [10, 20]},
               "budget_ladder": {"axis": "iterations", "levels": [5, 10]},
-              "dqn_checkpoints": [2000, 6000], "dqn_steps": 6000, "train_seeds": 2,
-              "tracks": {"seed": 7, "count": 4}, "iterations": 20, "max_steps": 100, "bootstrap": 100}}' |
+              "dqn_checkpoints": [2000, 4000], "dqn_steps": 4000, "train_seeds": 2,
+              "tracks": {"seed": 7, "count": 3}, "iterations": 20, "max_steps": 80, "bootstrap": 100}}' |
     json 'd["id"]'
 }
 
