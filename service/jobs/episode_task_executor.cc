@@ -4,6 +4,8 @@
 #include <iterator>
 #include <string>
 
+#include "service/jobs/reward_check.h"
+
 namespace ra::service {
 
 mcts::EpisodeExecutor EpisodeTaskExecutor(TaskRunner& tasks, const nlohmann::json& tag) {
@@ -45,8 +47,7 @@ mcts::EpisodeExecutor EpisodeTaskExecutor(TaskRunner& tasks, const nlohmann::jso
   };
 }
 
-Result<nlohmann::json> RunEpisodeTask(const JobContext& ctx, const nlohmann::json& spec,
-                                      const std::vector<mcts::Candidate>& candidates) {
+Result<nlohmann::json> RunEpisodeTask(const JobContext& ctx, const nlohmann::json& spec) {
   if (!spec.is_object() || !spec.contains("config") || !spec.contains("candidate") ||
       !spec.at("candidate").is_string() || !spec.contains("first") || !spec.at("first").is_number_integer() ||
       !spec.contains("count") || !spec.at("count").is_number_integer()) {
@@ -55,14 +56,12 @@ Result<nlohmann::json> RunEpisodeTask(const JobContext& ctx, const nlohmann::jso
   RA_ASSIGN_OR_RETURN(auto config, mcts::RankConfigFromJson(spec.at("config")));
   config.threads = ctx.threads;
   const std::string name = spec.at("candidate").get<std::string>();
-  for (const mcts::Candidate& candidate : candidates) {
-    if (candidate.name != name) continue;
-    auto records =
-        mcts::RunEpisodeRange(candidate, config, spec.at("first").get<int>(), spec.at("count").get<int>(), ctx.control);
-    if (ctx.control.Cancelled()) return MakeError(ErrorKind::kCancelled, "cancelled", "task cancelled");
-    return mcts::EpisodeRecordsToJson(records);
-  }
-  return MakeError(ErrorKind::kInternal, "bad_task", "the job has no candidate named '" + name + "'");
+  RA_ASSIGN_OR_RETURN(auto compiled, CompileNamedEntry(ctx.config, name));
+  const mcts::Candidate candidate{name, compiled};
+  auto records =
+      mcts::RunEpisodeRange(candidate, config, spec.at("first").get<int>(), spec.at("count").get<int>(), ctx.control);
+  if (ctx.control.Cancelled()) return MakeError(ErrorKind::kCancelled, "cancelled", "task cancelled");
+  return mcts::EpisodeRecordsToJson(records);
 }
 
 }  // namespace ra::service

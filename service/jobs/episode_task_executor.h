@@ -18,8 +18,8 @@ namespace ra::service {
 // "first", "count"}.
 mcts::EpisodeExecutor EpisodeTaskExecutor(TaskRunner& tasks, const nlohmann::json& tag = nlohmann::json::object());
 
-// Runs such a spec's episodes on ctx.threads threads, `candidates` being the job's.
-Result<nlohmann::json> RunEpisodeTask(const JobContext& ctx, const nlohmann::json& spec,
-                                      const std::vector<mcts::Candidate>& candidates);
+// Runs such a spec's episodes on ctx.threads threads; the candidate is the reward of that
+// name in the job's config (ctx.config["rewards"]).
+Result<nlohmann::json> RunEpisodeTask(const JobContext& ctx, const nlohmann::json& spec);
 
 }  // namespace ra::service

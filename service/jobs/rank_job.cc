@@ -81,15 +81,7 @@ class RankKind final : public JobKind {
   // {"config": a level's RankConfig, "candidate": name, "first", "count"} → the episodes'
   // records (mcts/episode_tasks.h), on ctx.threads threads.
   Result<nlohmann::json> RunTask(const JobContext& ctx, const nlohmann::json& spec) const override {
-    const bool named = spec.is_object() && spec.contains("candidate") && spec.at("candidate").is_string();
-    const std::string wanted = named ? spec.at("candidate").get<std::string>() : "";
-    std::vector<mcts::Candidate> candidates;  // only the one the task runs
-    for (const auto& entry : ctx.config.at("rewards")) {
-      if (entry.at("name").get<std::string>() != wanted) continue;
-      RA_ASSIGN_OR_RETURN(auto compiled, CompileEntry(entry));
-      candidates.push_back({entry.at("name").get<std::string>(), compiled});
-    }
-    return RunEpisodeTask(ctx, spec, candidates);
+    return RunEpisodeTask(ctx, spec);
   }
 
  private:

@@ -108,4 +108,12 @@ Result<std::shared_ptr<const reward::CompiledReward>> CompileEntry(const nlohman
   return std::make_shared<const reward::CompiledReward>(std::move(compiled));
 }
 
+Result<std::shared_ptr<const reward::CompiledReward>> CompileNamedEntry(const nlohmann::json& config,
+                                                                        const std::string& name) {
+  for (const auto& entry : config.at("rewards")) {
+    if (entry.at("name").get<std::string>() == name) return CompileEntry(entry);
+  }
+  return MakeError(ErrorKind::kInternal, "bad_task", "the job has no reward named '" + name + "'");
+}
+
 }  // namespace ra::service

@@ -30,4 +30,9 @@ Result<CheckedReward> CheckReward(std::string_view source, const nlohmann::json*
 // once; failures here are internal).
 Result<std::shared_ptr<const reward::CompiledReward>> CompileEntry(const nlohmann::json& entry);
 
+// The entry of `config["rewards"]` named `name`, compiled (a task names the reward it
+// runs); kInternal "bad_task" when the job has none of that name.
+Result<std::shared_ptr<const reward::CompiledReward>> CompileNamedEntry(const nlohmann::json& config,
+                                                                        const std::string& name);
+
 }  // namespace ra::service

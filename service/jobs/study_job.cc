@@ -161,28 +161,13 @@ class StudyKind final : public JobKind {
     const std::string task = spec.is_object() && spec.contains("task") && spec.at("task").is_string()
                                  ? spec.at("task").get<std::string>()
                                  : "";
-    if (task == "episodes") {
-      const std::string wanted = spec.contains("candidate") && spec.at("candidate").is_string()
-                                     ? spec.at("candidate").get<std::string>()
-                                     : "";
-      std::vector<mcts::Candidate> candidates;  // only the one the task runs
-      for (const auto& entry : ctx.config.at("rewards")) {
-        if (entry.at("name").get<std::string>() != wanted) continue;
-        RA_ASSIGN_OR_RETURN(auto compiled, CompileEntry(entry));
-        candidates.push_back({wanted, compiled});
-      }
-      return RunEpisodeTask(ctx, spec, candidates);
-    }
+    if (task == "episodes") return RunEpisodeTask(ctx, spec);
     if (task == "training") {
       RA_ASSIGN_OR_RETURN(auto named, experiments::TrainingUnitFromJson(spec));
-      for (const auto& entry : ctx.config.at("rewards")) {
-        if (entry.at("name").get<std::string>() != named.reward_name) continue;
-        RA_ASSIGN_OR_RETURN(auto compiled, CompileEntry(entry));
-        const experiments::StudyReward reward{named.reward_name, named.reward_name, compiled};
-        RA_ASSIGN_OR_RETURN(auto agent, experiments::RunTrainingUnit(reward, named.unit, ctx.control));
-        return experiments::ToJson(agent);
-      }
-      return MakeError(ErrorKind::kInternal, "bad_task", "the job has no reward named '" + named.reward_name + "'");
+      RA_ASSIGN_OR_RETURN(auto compiled, CompileNamedEntry(ctx.config, named.reward_name));
+      const experiments::StudyReward reward{named.reward_name, named.reward_name, compiled};
+      RA_ASSIGN_OR_RETURN(auto agent, experiments::RunTrainingUnit(reward, named.unit, ctx.control));
+      return experiments::ToJson(agent);
     }
     return MakeError(ErrorKind::kInternal, "bad_task", "a study task is \"episodes\" or \"training\"");
   }
