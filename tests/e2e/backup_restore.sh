@@ -7,7 +7,11 @@
 # existing one without --force); a server on the restored store serves every job as the
 # live one does: the finished ones byte for byte (job JSON, artifact list and every
 # artifact), the one that was running at the backup (run again there) with the same result
-# and artifacts apart from timings. Every wait observes an event, with a deadline.
+# and artifacts apart from timings. The running job is held at the test-only fault point
+# (docs/service.md, "Testing"): the live server is restarted with its worker holding the
+# job's second task claim, so the job is provably unfinished while the backup is taken,
+# whatever the machine's speed; killing the holder lets the live server finish it.
+# Every wait observes an event, with a deadline.
 # Usage: backup_restore.sh SOURCE_DIR BINARY sqlite|postgresql [PG_FIXTURE_STATE]
 # Exit 77 (skipped) for postgresql when the fixture has no cluster.
 set -euo pipefail
@@ -36,6 +40,7 @@ submit() {  # submit API JSON: prints the new job's id
 
 start_server "$LIVE" live
 LIVE_API=$api
+live_pid=${pids[-1]}
 ids=""
 for r in 1 2 3; do
   id=$(curl -sS --fail-with-body -H 'Content-Type: text/plain' --data-binary "@$src/reward/specs/paper_r$r.rwd" \
@@ -49,18 +54,20 @@ TRAIN=$(submit "$LIVE_API" "{\"kind\": \"train\", \"from_job\": \"$RANK\",
   \"dqn\": {\"steps\": 2000, \"learning_starts\": 200}, \"tracks\": {\"seed\": 0, \"count\": 2}, \"env\": {\"max_steps\": 150}}")
 [ "$(wait_final "$LIVE_API" "$TRAIN" | json 'd["state"]')" = succeeded ] || fail "train job $TRAIN did not succeed"
 
-# The job running while the backup is taken: seconds long, so that it is still running
-# (writing its progress) when the backup has been taken; the backup is checked to hold it
-# as running.
-BUSY=$(submit "$LIVE_API" "{\"kind\": \"rank\", \"rewards\": [$ids], \"tracks\": {\"seed\": 5, \"count\": 10},
-  \"mcts\": {\"iterations\": 300, \"depth\": 25}, \"env\": {\"max_steps\": 300}}")
-running() {  # curl and grep only: this polls every 50 ms
-  local body
-  body=$(curl -sS "$LIVE_API/v1/jobs/$BUSY")
-  grep -o '"state":"[a-z]*"' <<< "$body" | head -1
-  case $body in *'"state":"running"'*) return 0 ;; *'"state":"queued"'*) return 1 ;; *) return 2 ;; esac
-}
-wait_until 120 "job $BUSY did not start" running
+# The job running while the backup is taken. The live server restarts on its store with its
+# worker holding at its second task claim: BUSY's first task (of two) runs, the second is
+# held, so BUSY stays running (its coordinator renews the job's lease) until the holder dies.
+kill -TERM "$live_pid"
+wait "$live_pid" || fail "the live server did not stop cleanly"
+marker=$work/hold
+# shellcheck disable=SC2046
+start_server "$LIVE" live --workers 1 $(hold_flags "$marker" task 2)
+LIVE_API=$api
+BUSY=$(submit "$LIVE_API" "{\"kind\": \"rank\", \"rewards\": [$ids], \"tracks\": {\"seed\": 5, \"count\": 3},
+  \"mcts\": {\"iterations\": 20, \"depth\": 20}, \"env\": {\"max_steps\": 150}}")
+wait_holder "$marker" 120 "$LIVE_API" "$BUSY"
+[ "$(marker_field "$marker" job)" = "$BUSY" ] || fail "the holder held another job's task"
+[ "$(curl -sS "$LIVE_API/v1/jobs/$BUSY" | json 'd["state"]')" = running ] || fail "job $BUSY is not running while held"
 
 "$ra" backup --db "$LIVE" "$work/store.backup" > "$work/backup.log" 2>&1 || fail "backup failed: $(cat "$work/backup.log")"
 echo "backup taken: $(stat -c %s "$work/store.backup") bytes"
@@ -97,6 +104,10 @@ rc=0
 cat "$work/restore.log"
 start_server "$RESTORED" restored
 RESTORED_API=$api
+# The live server's supervisor restarts the killed worker, which claims BUSY again (its
+# first task kept) and finishes it.
+kill -9 "$holder"
+wait_until 30 "the holding worker (pid $holder) did not die" gone "$holder"
 wait_final "$RESTORED_API" "$BUSY" > /dev/null
 wait_final "$LIVE_API" "$BUSY" > /dev/null
 

@@ -21,7 +21,8 @@ bash "$src/tests/pg/pg_cluster.sh" start "$work/pg"
 if [ ! -f "$work/pg/url" ]; then echo "skipped: $(cat "$work/pg/unavailable")"; exit 77; fi
 URL=$(cat "$work/pg/url")
 
-# submit API: registers the paper rewards and submits the rank job; prints its id.
+# submit API: registers the paper rewards and submits the rank job; prints its id. Small on
+# purpose (30 episodes, 6 tasks of 5): the hold, not the job's length, keeps it unfinished.
 submit() {
   local api=$1 ids=""
   for r in 1 2 3 4 5; do
@@ -31,8 +32,8 @@ submit() {
     ids="$ids${ids:+,}\"$id\""
   done
   curl -sS --fail-with-body "$api/v1/jobs" -H 'Content-Type: application/json' -d "{
-    \"kind\": \"rank\", \"rewards\": [$ids], \"tracks\": {\"seed\": 3, \"count\": 10},
-    \"mcts\": {\"iterations\": 200, \"depth\": 25}, \"env\": {\"max_steps\": 300}}" | json 'd["id"]'
+    \"kind\": \"rank\", \"rewards\": [$ids], \"tracks\": {\"seed\": 3, \"count\": 6},
+    \"mcts\": {\"iterations\": 40, \"depth\": 15}, \"env\": {\"max_steps\": 150}}" | json 'd["id"]'
 }
 
 # The same config on the SQLite default, the job whole in one worker process: started now,
