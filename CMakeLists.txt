@@ -60,6 +60,23 @@ function(ra_include_root target)
   set(RA_INCLUDE_ROOT ${root} PARENT_SCOPE)
 endfunction()
 
+# Unity builds (docs/build.md): a target's sources compiled eight to a translation unit, so
+# the headers they share (nlohmann/json, fmt, CLI11, Eigen, GoogleTest) are parsed and their
+# inline code generated once per batch instead of once per file: six CLI commands took
+# 12.8 CPU-s together against 56 CPU-s apart. Off (-DRA_UNITY=OFF) compiles each file on its
+# own, the check that every file includes what it uses.
+option(RA_UNITY "Compile each target's sources in batches (unity build)" ON)
+if(RA_UNITY AND NOT DEFINED CMAKE_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+endif()
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8 CACHE STRING "Sources per unity translation unit")
+# ra_unity_alone(files...): files keeping helpers whose names another file of the target
+# keeps too, in an anonymous namespace: compiled on their own (a unity batch is one
+# translation unit, and one anonymous namespace).
+function(ra_unity_alone)
+  set_source_files_properties(${ARGN} DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endfunction()
+
 # Precompiled headers: parsing the standard library, nlohmann/json, fmt and Eigen is more
 # than half of a typical translation unit's compile time here (-ftime-report on
 # experiments/ladder_study.cc: 56% parsing, 13% deferred instantiation), and nearly every
@@ -83,7 +100,18 @@ function(ra_precompile target)
       break()
     endif()
   endforeach()
-  target_precompile_headers(${target} PRIVATE ${headers})
+  # Targets with the same header set share one precompiled header (the first one compiles
+  # it): 34 targets, 7 sets. Their compile options agree where a header is concerned (the
+  # same flags and warnings; definitions that differ, such as spdlog's, name no precompiled
+  # header), so GCC accepts the shared .gch (-Winvalid-pch says so when not).
+  string(MD5 key "${headers}")
+  get_property(host GLOBAL PROPERTY RA_PCH_HOST_${key})
+  if(host)
+    target_precompile_headers(${target} REUSE_FROM ${host})
+  else()
+    set_property(GLOBAL PROPERTY RA_PCH_HOST_${key} ${target})
+    target_precompile_headers(${target} PRIVATE ${headers})
+  endif()
   # Code inlined from a precompiled libstdc++ header loses its system-header status (it is
   # included "from <command-line>"), so GCC 12's known false positives in std::string's
   # memcpy (GCC PR 105651, e.g. `std::string&& + const char*`) surface as warnings in every
@@ -119,6 +147,15 @@ function(ra_native_sources)
       SKIP_PRECOMPILE_HEADERS ON)
   endif()
 endfunction()
+
+# Keep Eigen's ABI identical to the plain x86-64 build everywhere (Eigen's documented way
+# to mix AVX and non-AVX code): with -march=native Eigen would otherwise align to 64 bytes
+# and use a hand-made aligned malloc/free, while other translation units use std::malloc
+# with 16 — and the linker keeps one copy of those inline functions for the whole program.
+# AVX loads are then unaligned, which costs nothing measurable on these CPUs.
+# Every target, not only the DQN's: the simulator's and the planner's native files include
+# Eigen too, and targets sharing one precompiled header must agree on it.
+add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16)
 
 # Lowest layer first (docs/architecture.md).
 foreach(dir common reward sim solvers mcts dqn learnability baselines analysis gate plots experiments service cli)

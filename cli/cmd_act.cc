@@ -73,7 +73,7 @@ int RunAct(const ActArgs& a) {
   return kExitOk;
 }
 
-CommandRegistrar reg("act", [](CLI::App& app, CliContext& ctx) {
+CommandRegistrar act_command("act", [](CLI::App& app, CliContext& ctx) {
   auto a = std::make_shared<ActArgs>();
   CLI::App* sub = app.add_subcommand("act", "Q-values and action of a trained DQN model for one observation");
   sub->add_option("model", a->model, "Model file written by `train --out`")->required();

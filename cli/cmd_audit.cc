@@ -137,7 +137,7 @@ int RunAudit(const AuditArgs& args) {
   return (args.werror && !report->warnings.empty()) ? kExitFailure : kExitOk;
 }
 
-CommandRegistrar reg("audit", [](CLI::App& app, CliContext& ctx) {
+CommandRegistrar audit_command("audit", [](CLI::App& app, CliContext& ctx) {
   auto args = std::make_shared<AuditArgs>();
   auto* sub = app.add_subcommand("audit", "Static audit of a reward spec: range, dependencies, warnings");
   sub->add_option("file", args->file, "Reward spec file (.rwd); '-' reads stdin")->required();

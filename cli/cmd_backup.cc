@@ -38,7 +38,7 @@ int RunBackup(const BackupArgs& a) {
   return kExitOk;
 }
 
-CommandRegistrar reg("backup", [](CLI::App& app, CliContext& ctx) {
+CommandRegistrar backup_command("backup", [](CLI::App& app, CliContext& ctx) {
   auto args = std::make_shared<BackupArgs>();
   CLI::App* sub = app.add_subcommand(
       "backup", "Copy a store consistently, also while a server uses it (SQLite: a store file; PostgreSQL: pg_dump)");

@@ -81,7 +81,7 @@ int RunCheck(const CheckArgs& args) {
   return exit_code;
 }
 
-CommandRegistrar reg("check", [](CLI::App& app, CliContext& ctx) {
+CommandRegistrar check_command("check", [](CLI::App& app, CliContext& ctx) {
   auto args = std::make_shared<CheckArgs>();
   auto* sub = app.add_subcommand("check", "Validate reward spec files (FILE '-' reads stdin)");
   sub->add_option("files", args->files, "Reward spec files (.rwd)")->required();

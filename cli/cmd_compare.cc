@@ -89,7 +89,7 @@ int RunCompare(const CompareArgs& args) {
   return kExitOk;
 }
 
-CommandRegistrar reg("compare", [](CLI::App& app, CliContext& ctx) {
+CommandRegistrar compare_command("compare", [](CLI::App& app, CliContext& ctx) {
   auto args = std::make_shared<CompareArgs>();
   auto* sub = app.add_subcommand(
       "compare", "Compare rewards without search: equivalence certificates, distance matrix, trajectory-bank tau");

@@ -106,7 +106,7 @@ int RunEvaluate(const EvaluateArgs& a) {
   return kExitOk;
 }
 
-CommandRegistrar reg("evaluate", [](CLI::App& app, CliContext& ctx) {
+CommandRegistrar evaluate_command("evaluate", [](CLI::App& app, CliContext& ctx) {
   auto a = std::make_shared<EvaluateArgs>();
   CLI::App* sub = app.add_subcommand("evaluate", "Evaluate a trained DQN model on seeded tracks");
   sub->add_option("model", a->model, "Model file written by `train --out`")->required();

@@ -207,7 +207,7 @@ int RunDistanceRegret(const DistanceRegretCliArgs& a) {
                                 experiments::DistanceRegretMarkdown(*study));
 }
 
-CommandRegistrar reg("experiment", [](CLI::App& app, CliContext& ctx) {
+CommandRegistrar experiment_command("experiment", [](CLI::App& app, CliContext& ctx) {
   CLI::App* sub = app.add_subcommand("experiment", "Reproducible experiments");
   sub->require_subcommand(1);
   auto a = std::make_shared<ExperimentArgs>();

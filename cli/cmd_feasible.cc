@@ -59,7 +59,7 @@ int RunFeasible(const FeasibleArgs& a) {
   return r.feasible ? kExitOk : kExitFailure;
 }
 
-CommandRegistrar reg("feasible", [](CLI::App& app, CliContext& ctx) {
+CommandRegistrar feasible_command("feasible", [](CLI::App& app, CliContext& ctx) {
   auto args = std::make_shared<FeasibleArgs>();
   CLI::App* sub = app.add_subcommand("feasible", "Sampling-based (OMPL SST) drivability check");
   sub->add_option("--seed", args->seed, "Track seed")->required();

@@ -106,7 +106,7 @@ int RunGateCommand(const GateArgs& a) {
   return report->verdict.pass ? kExitOk : kExitFailure;
 }
 
-CommandRegistrar reg("gate", [](CLI::App& app, CliContext& ctx) {
+CommandRegistrar gate_command("gate", [](CLI::App& app, CliContext& ctx) {
   auto a = std::make_shared<GateArgs>();
   CLI::App* sub = app.add_subcommand("gate", "CI gate: pass/fail of a candidate reward against a baseline");
   sub->add_option("candidate", a->candidate, "The changed reward spec (.rwd)")->required();

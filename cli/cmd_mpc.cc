@@ -115,7 +115,7 @@ int RunMpc(const MpcArgs& a) {
   return solvers::Converged(result->status) ? kExitOk : kExitFailure;
 }
 
-CommandRegistrar reg("mpc", [](CLI::App& app, CliContext& ctx) {
+CommandRegistrar mpc_command("mpc", [](CLI::App& app, CliContext& ctx) {
   auto args = std::make_shared<MpcArgs>();
   CLI::App* sub = app.add_subcommand("mpc", "Optimal-control (Ipopt MPC) reference on one track");
   sub->add_option("--seed", args->seed, "Track seed")->required();

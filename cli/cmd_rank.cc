@@ -384,7 +384,7 @@ int RunRank(RankArgs& args) {
   return report->failed.empty() ? kExitOk : kExitFailure;
 }
 
-CommandRegistrar reg("rank", [](CLI::App& app, CliContext& ctx) {
+CommandRegistrar rank_command("rank", [](CLI::App& app, CliContext& ctx) {
   auto a = std::make_shared<RankArgs>();
   CLI::App* sub = app.add_subcommand("rank", "Rank reward candidates with MCTS on seeded tracks");
   sub->add_option("files", a->files, "Reward spec files (.rwd); '-' reads stdin")->required();

@@ -30,7 +30,7 @@ int RunRestore(const RestoreArgs& a) {
   return kExitOk;
 }
 
-CommandRegistrar reg("restore", [](CLI::App& app, CliContext& ctx) {
+CommandRegistrar restore_command("restore", [](CLI::App& app, CliContext& ctx) {
   auto args = std::make_shared<RestoreArgs>();
   CLI::App* sub = app.add_subcommand(
       "restore", "Put a backup into a store; refuses a store a server uses, and an existing one without --force");

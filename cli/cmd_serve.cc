@@ -89,7 +89,7 @@ int RunServe(service::ServeSettings s) {
   return kExitOk;
 }
 
-CommandRegistrar reg("serve", [](CLI::App& app, CliContext& ctx) {
+CommandRegistrar serve_command("serve", [](CLI::App& app, CliContext& ctx) {
   auto settings = std::make_shared<service::ServeSettings>();
   CLI::App* sub = app.add_subcommand("serve", "Run the HTTP/JSON service (jobs, store, OpenAPI contract)");
   AddServeFlags(*sub, *settings);

@@ -82,7 +82,7 @@ int RunSimulate(const SimulateArgs& a) {
   return kExitOk;
 }
 
-CommandRegistrar reg("simulate", [](CLI::App& app, CliContext& ctx) {
+CommandRegistrar simulate_command("simulate", [](CLI::App& app, CliContext& ctx) {
   auto args = std::make_shared<SimulateArgs>();
   CLI::App* sub = app.add_subcommand("simulate", "Run one episode of a reference policy");
   sub->add_option("--seed", args->seed, "Track seed")->required();

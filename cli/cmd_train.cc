@@ -196,7 +196,7 @@ int RunTrain(const TrainArgs& a) {
   return kExitOk;
 }
 
-CommandRegistrar reg("train", [](CLI::App& app, CliContext& ctx) {
+CommandRegistrar train_command("train", [](CLI::App& app, CliContext& ctx) {
   auto a = std::make_shared<TrainArgs>();
   CLI::App* sub = app.add_subcommand("train", "Train a DQN agent with a reward spec and evaluate it");
   sub->add_option("file", a->file, "Reward spec file (.rwd); '-' reads stdin")->required();

@@ -87,7 +87,7 @@ int RunTune(const TuneArgs& a) {
   return kExitOk;
 }
 
-CommandRegistrar reg("tune", [](CLI::App& app, CliContext& ctx) {
+CommandRegistrar tune_command("tune", [](CLI::App& app, CliContext& ctx) {
   auto args = std::make_shared<TuneArgs>();
   CLI::App* sub = app.add_subcommand("tune", "Tune a spec's ranged params for the MCTS metric (NLopt)");
   sub->add_option("file", args->file, "Reward spec file ('-' for stdin)")->required();

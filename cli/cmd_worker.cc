@@ -17,7 +17,7 @@
 namespace ra::cli {
 namespace {
 
-CommandRegistrar reg("worker", [](CLI::App& app, CliContext& ctx) {
+CommandRegistrar worker_command("worker", [](CLI::App& app, CliContext& ctx) {
   auto settings = std::make_shared<service::WorkerSettings>();
   CLI::App* sub = app.add_subcommand("worker", "Run jobs from the store (serve starts these itself)");
   AddWorkerFlags(*sub, *settings);

@@ -30,6 +30,9 @@ struct CommandEntry {
 
 std::vector<CommandEntry>& CommandRegistry();
 
+// A command file registers with a namespace-scope `CommandRegistrar NAME_command(...)`,
+// named after its command: in a unity build several command files share one translation
+// unit (docs/build.md).
 struct CommandRegistrar {
   CommandRegistrar(std::string name, CommandSetup setup) {
     CommandRegistry().push_back({std::move(name), std::move(setup)});

@@ -12,9 +12,4 @@ if(RA_NATIVE)
   # (_mm512_undefined_ps) when Eigen inlines them: a known false positive.
   set_property(SOURCE ${RA_DQN_SOURCES} APPEND PROPERTY COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
-# Keep Eigen's ABI identical to the plain x86-64 build everywhere (Eigen's documented way
-# to mix AVX and non-AVX code): with -march=native Eigen would otherwise align to 64 bytes
-# and use a hand-made aligned malloc/free, while other translation units use std::malloc
-# with 16 — and the linker keeps one copy of those inline functions for the whole program.
-# AVX loads are then unaligned, which costs nothing measurable on these CPUs.
-target_compile_definitions(ra_dqn PUBLIC EIGEN_MAX_ALIGN_BYTES=16)
+# EIGEN_MAX_ALIGN_BYTES=16 is set for the whole build (top CMakeLists.txt).

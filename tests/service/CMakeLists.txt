@@ -5,3 +5,8 @@ ra_add_test(service_test PROCS SOURCES ${RA_TEST_SERVICE}
 # The restart tests drive the real binary.
 add_dependencies(service_test rewardaudit)
 target_compile_definitions(service_test PRIVATE RA_REWARDAUDIT_BIN="$<TARGET_FILE:rewardaudit>")
+# These keep their own kJson, Submit, WaitFinal, RankJob, Clock or Read helpers.
+ra_unity_alone(${CMAKE_CURRENT_SOURCE_DIR}/compare_job_test.cc ${CMAKE_CURRENT_SOURCE_DIR}/compare_route_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/engine_jobs_test.cc ${CMAKE_CURRENT_SOURCE_DIR}/gate_job_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/webhook_test.cc ${CMAKE_CURRENT_SOURCE_DIR}/robustness_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.cc ${CMAKE_CURRENT_SOURCE_DIR}/fault_hold_test.cc)
