@@ -1,6 +1,8 @@
 #include "service/store/migrations.h"
 
+#include <algorithm>
 #include <array>
+#include <cctype>
 #include <string>
 #include <string_view>
 
@@ -137,7 +139,31 @@ void ReplaceAll(std::string& text, std::string_view from, std::string_view to) {
   }
 }
 
+// Tables whose rows are live processes' registrations (workers.cc in both backends).
+constexpr std::array<std::string_view, 1> kLiveStateTables = {"workers"};
+
+// The name after each "CREATE TABLE " in `ddl`, in order.
+void AppendCreatedTables(std::string_view ddl, std::vector<std::string>& out) {
+  constexpr std::string_view kCreate = "CREATE TABLE ";
+  for (std::size_t at = ddl.find(kCreate); at != std::string_view::npos; at = ddl.find(kCreate, at)) {
+    at += kCreate.size();
+    std::size_t end = at;
+    while (end < ddl.size() && (std::isalnum(static_cast<unsigned char>(ddl[end])) || ddl[end] == '_')) ++end;
+    out.emplace_back(ddl.substr(at, end - at));
+  }
+}
+
 }  // namespace
+
+std::vector<std::string> SchemaTables() {
+  std::vector<std::string> tables;
+  for (const Migration& m : kMigrations) AppendCreatedTables(m.ddl, tables);
+  return tables;
+}
+
+bool IsLiveStateTable(std::string_view table) {
+  return std::find(kLiveStateTables.begin(), kLiveStateTables.end(), table) != kLiveStateTables.end();
+}
 
 std::span<const Migration> Migrations() { return kMigrations; }
 int LatestSchemaVersion() { return kMigrations.back().version; }

@@ -9,6 +9,8 @@
 
 #include <span>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "common/error.h"
 
@@ -22,6 +24,16 @@ struct Migration {
 
 std::span<const Migration> Migrations();
 int LatestSchemaVersion();
+
+// The tables the migrations create, in the order they create them (so each comes after
+// the tables it references), read from their DDL: a whole-store copy (`rewardaudit
+// migrate`, docs/operations.md "Moving to PostgreSQL") follows this list, so a table a new
+// migration adds is copied without further work. schema_migrations is not in it.
+std::vector<std::string> SchemaTables();
+// A table holding the state of live processes rather than data (a worker's heartbeat
+// row): a copy of the store leaves it out, since the processes it describes are not
+// running against the copy; they register again where they run.
+bool IsLiveStateTable(std::string_view table);
 
 // How a dialect spells the column types the two do not share.
 struct SqlDialect {

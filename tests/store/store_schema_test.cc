@@ -5,11 +5,13 @@
 // what the DDL made, not what it says.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "service/store/migrations.h"
 #include "service/store/postgres/db.h"
 #include "service/store/sqlite/db.h"
 #include "service/store/store.h"
@@ -156,6 +158,25 @@ TEST(StoreSchema, BothDialectsBuildTheSameTablesColumnByColumn) {
   }
   EXPECT_FALSE(lite.indexes.empty());
   EXPECT_EQ(lite.indexes, pg.indexes);
+}
+
+// SchemaTables(), which a whole-store copy follows, names every table the migrations made
+// (the catalogue's, apart from the table of applied versions), each after those it references.
+TEST(StoreSchema, SchemaTablesListsTheCatalogueInCreationOrder) {
+  testing::TempDir dir;
+  ASSERT_TRUE(OpenStore(dir.File("tables.db"), 1));
+  std::set<std::string> catalogue;
+  for (const auto& [name, _] : ReadSqlite(dir.File("tables.db")).tables) catalogue.insert(name);
+  const std::vector<std::string> listed = SchemaTables();
+  std::set<std::string> expected(listed.begin(), listed.end());
+  EXPECT_EQ(expected.size(), listed.size()) << "a table is listed twice";
+  expected.insert("schema_migrations");
+  EXPECT_EQ(expected, catalogue);
+  const auto at = [&](const std::string& t) { return std::find(listed.begin(), listed.end(), t) - listed.begin(); };
+  EXPECT_LT(at("jobs"), at("artifacts"));
+  EXPECT_LT(at("jobs"), at("tasks"));
+  EXPECT_TRUE(IsLiveStateTable("workers"));
+  EXPECT_FALSE(IsLiveStateTable("jobs"));
 }
 
 // The comparison itself can fail: a column PostgreSQL declares 32 bits wide where the

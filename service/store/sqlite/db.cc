@@ -157,6 +157,7 @@ std::string Statement::Blob(int col) const {
   return std::string(static_cast<const char*>(p),
                      static_cast<std::size_t>(sqlite3_column_bytes(stmt_, col)));
 }
+bool Statement::Null(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
 int Statement::Changes() const { return sqlite3_changes(conn_.handle()); }
 
 Transaction::~Transaction() {

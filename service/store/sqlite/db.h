@@ -77,6 +77,7 @@ class Statement {
   double Real(int col) const;
   std::optional<double> OptionalReal(int col) const;
   std::string Blob(int col) const;
+  bool Null(int col) const;  // the column's value is SQL NULL
   int Changes() const;
 
  private:
