@@ -10,7 +10,7 @@
 #   ui/        the plot and dashboard handlers, plot replay, the embedded dashboard
 #   store/     the store's roles and shared rules; store/sqlite/ and store/postgres/ the two
 #              backends, one file per role each (sqlite and libpq only here)
-#   ops/       operators' commands on a whole store: backup and restore (SQLite's backup API in
+#   ops/       operators' commands on a whole store: backup, restore and migrate (SQLite's backup API in
 #              ops/sqlite_copy.cc; PostgreSQL through pg_dump and pg_restore)
 add_subdirectory(ui/dashboard)
 file(GLOB RA_SERVICE_SOURCES CONFIGURE_DEPENDS
