@@ -39,3 +39,11 @@ add_test(NAME e2e_backup_restore_pg
           ${PROJECT_BINARY_DIR}/pg-test)
 set_tests_properties(e2e_backup_restore_pg PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 FIXTURES_REQUIRED "pg;procs"
   ENVIRONMENT ${RA_TEST_TAG})
+
+# `rewardaudit migrate` SQLite → PostgreSQL → SQLite with rank, train, gate and study jobs
+# served identically after each move, and a stopped migration resumed (docs/operations.md).
+add_test(NAME e2e_migrate_pg
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/migrate_pg.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:rewardaudit>
+          ${PROJECT_BINARY_DIR}/pg-test)
+set_tests_properties(e2e_migrate_pg PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 FIXTURES_REQUIRED "pg;procs"
+  ENVIRONMENT ${RA_TEST_TAG})
