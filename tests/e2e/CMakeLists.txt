@@ -47,3 +47,9 @@ add_test(NAME e2e_migrate_pg
           ${PROJECT_BINARY_DIR}/pg-test)
 set_tests_properties(e2e_migrate_pg PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 FIXTURES_REQUIRED "pg;procs"
   ENVIRONMENT ${RA_TEST_TAG})
+
+# Upgrades: every committed fixture store of an older schema (tests/fixtures/store/) opens,
+# migrates and serves its jobs as the current version's fixture does (docs/operations.md).
+add_test(NAME e2e_store_upgrade
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/store_upgrade.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:rewardaudit>)
+set_tests_properties(e2e_store_upgrade PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED procs ENVIRONMENT ${RA_TEST_TAG})

@@ -25,3 +25,10 @@ target_compile_definitions(store_contract_test PRIVATE
   RA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RA_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(store_contract_test DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED pg ENVIRONMENT RA_TEST_PG_STATE=${RA_PG_STATE})
+
+# The upgrade fixtures' maker (tests/fixtures/store/README.md): a store at an older schema
+# version holding a current store's rows.
+add_executable(make_store_fixture ${PROJECT_SOURCE_DIR}/tests/fixtures/store/make_store_fixture.cc)
+target_include_directories(make_store_fixture PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_options(make_store_fixture PRIVATE ${RA_WARNINGS})
+target_link_libraries(make_store_fixture PRIVATE ra_service)

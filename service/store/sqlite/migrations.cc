@@ -23,11 +23,13 @@ Result<int> CurrentVersion(Connection& conn) {
 
 }  // namespace
 
-Result<int> ApplyMigrations(Connection& conn) {
+Result<int> ApplyMigrations(Connection& conn) { return ApplyMigrationsUpTo(conn, LatestSchemaVersion()); }
+
+Result<int> ApplyMigrationsUpTo(Connection& conn, int version) {
   RA_ASSIGN_OR_RETURN(const int current, CurrentVersion(conn));
   RA_TRY(CheckNotTooNew(current));
   for (const Migration& m : Migrations()) {
-    if (m.version <= current) continue;
+    if (m.version <= current || m.version > version) continue;
     Transaction tx(conn);
     RA_TRY(tx.Begin());
     // Another process may have migrated while we waited for the write lock.
@@ -39,7 +41,7 @@ Result<int> ApplyMigrations(Connection& conn) {
     RA_TRY(ins.Run());
     RA_TRY(tx.Commit());
   }
-  return LatestSchemaVersion();
+  return CurrentVersion(conn);
 }
 
 }  // namespace ra::service::sqlite

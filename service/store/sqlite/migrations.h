@@ -10,5 +10,8 @@ namespace ra::service::sqlite {
 
 // Brings the database to LatestSchemaVersion(); returns the version it is at.
 Result<int> ApplyMigrations(Connection& conn);
+// Brings the database to `version` at most (a store of an older release: the upgrade
+// fixtures of tests/fixtures/store/ are made with it); returns the version it is at.
+Result<int> ApplyMigrationsUpTo(Connection& conn, int version);
 
 }  // namespace ra::service::sqlite
