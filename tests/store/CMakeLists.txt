@@ -16,7 +16,7 @@ target_compile_definitions(ra_pg_test_db PRIVATE
   RA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RA_BINARY_DIR="${PROJECT_BINARY_DIR}")
 target_link_libraries(ra_pg_test_db PUBLIC ra_service)
 
-add_executable(store_contract_test store_contract_test.cc store_postgres_test.cc store_schema_test.cc store_migrate_test.cc
+add_executable(store_contract_test store_contract_test.cc store_postgres_test.cc store_schema_test.cc store_migrate_test.cc store_upgrade_test.cc
   job_rules_test.cc)
 target_compile_options(store_contract_test PRIVATE ${RA_WARNINGS})
 target_link_libraries(store_contract_test PRIVATE ra_pg_test_db ra_service GTest::gtest_main)

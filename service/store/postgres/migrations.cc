@@ -1,5 +1,6 @@
 #include "service/store/postgres/migrations.h"
 
+#include <algorithm>
 #include <string>
 
 #include "service/store/time_util.h"
@@ -17,7 +18,9 @@ constexpr std::int64_t kMigrationLock = 0x7261'6d69'6772;
 
 }  // namespace
 
-Result<int> ApplyMigrations(Connection& conn) {
+Result<int> ApplyMigrations(Connection& conn) { return ApplyMigrationsUpTo(conn, LatestSchemaVersion()); }
+
+Result<int> ApplyMigrationsUpTo(Connection& conn, int up_to) {
   Transaction tx(conn);
   RA_TRY(tx.Begin());
   RA_TRY(conn.Exec("SELECT pg_advisory_xact_lock($1)", {Int(kMigrationLock)}));
@@ -26,13 +29,13 @@ Result<int> ApplyMigrations(Connection& conn) {
   const int version = static_cast<int>(current->Int(0, 0));
   RA_TRY(CheckNotTooNew(version));
   for (const Migration& m : Migrations()) {
-    if (m.version <= version) continue;
+    if (m.version <= version || m.version > up_to) continue;
     if (auto s = conn.Script(MigrationDdl(m, kPostgres)); !s) return MigrationFailed(m.version, s.error());
     RA_TRY(conn.Exec("INSERT INTO schema_migrations (version, description, applied_at) VALUES ($1, $2, $3)",
                      {Int(m.version), Text(m.description), Text(NowRfc3339())}));
   }
   RA_TRY(tx.Commit());
-  return LatestSchemaVersion();
+  return std::max(version, std::min(up_to, LatestSchemaVersion()));
 }
 
 }  // namespace ra::service::pg

@@ -11,5 +11,8 @@ namespace ra::service::pg {
 
 // Brings the database to LatestSchemaVersion(); returns the version it is at.
 Result<int> ApplyMigrations(Connection& conn);
+// Brings the database to `version` at most (a store of an older release, for the upgrade
+// tests of tests/store/store_upgrade_test.cc); returns the version it is at.
+Result<int> ApplyMigrationsUpTo(Connection& conn, int version);
 
 }  // namespace ra::service::pg
