@@ -17,8 +17,8 @@ using sqlite::Statement;
 std::string Question(int) { return "?"; }
 
 Result<ColumnType> TypeOf(const std::string& table, const std::string& column, const std::string& declared) {
-  // SQLite's affinity rules (https://sqlite.org/datatype3.html §3.1), for the names the
-  // schema uses.
+  // SQLite's column affinity, decided by the declared type's name as SQLite decides it
+  // (INT before CHAR/TEXT before BLOB before REAL), for the names the schema uses.
   if (declared.find("INT") != std::string::npos) return ColumnType::kInt;
   if (declared.find("CHAR") != std::string::npos || declared.find("TEXT") != std::string::npos) return ColumnType::kText;
   if (declared.find("BLOB") != std::string::npos) return ColumnType::kBytes;
