@@ -16,7 +16,7 @@ target_compile_definitions(ra_pg_test_db PRIVATE
   RA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RA_BINARY_DIR="${PROJECT_BINARY_DIR}")
 target_link_libraries(ra_pg_test_db PUBLIC ra_service)
 
-add_executable(store_contract_test store_contract_test.cc store_postgres_test.cc store_schema_test.cc
+add_executable(store_contract_test store_contract_test.cc store_postgres_test.cc store_schema_test.cc store_migrate_test.cc store_upgrade_test.cc
   job_rules_test.cc)
 target_compile_options(store_contract_test PRIVATE ${RA_WARNINGS})
 target_link_libraries(store_contract_test PRIVATE ra_pg_test_db ra_service GTest::gtest_main)
@@ -25,3 +25,10 @@ target_compile_definitions(store_contract_test PRIVATE
   RA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RA_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(store_contract_test DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED pg ENVIRONMENT RA_TEST_PG_STATE=${RA_PG_STATE})
+
+# The upgrade fixtures' maker (tests/fixtures/store/README.md): a store at an older schema
+# version holding a current store's rows.
+add_executable(make_store_fixture ${PROJECT_SOURCE_DIR}/tests/fixtures/store/make_store_fixture.cc)
+target_include_directories(make_store_fixture PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_options(make_store_fixture PRIVATE ${RA_WARNINGS})
+target_link_libraries(make_store_fixture PRIVATE ra_service)
