@@ -76,7 +76,7 @@ int RunMigrate(const MigrateArgs& a) {
   return report->ok ? kExitOk : kExitFailure;
 }
 
-CommandRegistrar reg("migrate", [](CLI::App& app, CliContext& ctx) {
+CommandRegistrar migrate_command("migrate", [](CLI::App& app, CliContext& ctx) {
   auto args = std::make_shared<MigrateArgs>();
   CLI::App* sub = app.add_subcommand(
       "migrate", "Copy a whole store into a new one, SQLite or PostgreSQL either side, resumably, and check both agree");
