@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
   std::string job_id = "job_b" + run;
   if (tasks_mode) {
     // One running job (its coordinator's claim) holding every task.
-    if (auto j = (*setup)->InsertJob({job_id, "bench", "{}", "h", {}}, 1 << 30); !j) {
+    if (auto j = (*setup)->InsertJob({job_id, "bench", "{}", "h", {}, ""}, 1 << 30); !j) {
       std::fprintf(stderr, "insert failed: %s\n", j.error().message.c_str());
       return 1;
     }
@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
     }
   }
   for (int i = 0; !tasks_mode && i < a.tasks; ++i) {
-    auto j = (*setup)->InsertJob({"job_b" + run + "_" + std::to_string(i), "bench", "{}", "h", {}}, a.tasks + 1);
+    auto j = (*setup)->InsertJob({"job_b" + run + "_" + std::to_string(i), "bench", "{}", "h", {}, ""}, a.tasks + 1);
     if (!j) {
       std::fprintf(stderr, "insert failed: %s\n", j.error().message.c_str());
       return 1;

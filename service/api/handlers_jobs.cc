@@ -65,7 +65,7 @@ HttpResponse SubmitJob(ServiceContext& ctx, const HttpRequest& req) {
     }
   }
   NewJob job{NewId("job"), prepared->config.at("kind").get<std::string>(), prepared->config_text,
-             prepared->config_hash, prepared->reward_ids};
+             prepared->config_hash, prepared->reward_ids, prepared->config.value("from_job", "")};
   auto inserted = ctx.store.InsertJob(job, ctx.config.max_queue);
   if (!inserted) {
     HttpResponse r = ErrorResponse(inserted.error());

@@ -20,6 +20,7 @@ struct StoreRoles {
   static std::unique_ptr<ArtifactStore> Artifacts(Pool& pool);
   static std::unique_ptr<WebhookOutbox> Webhooks(Pool& pool);
   static std::unique_ptr<WorkerRegistry> Workers(Pool& pool);
+  static std::unique_ptr<JobRetention> Retention(Pool& pool);
 };
 
 // A Store of the backend's roles over `pool`, which it keeps.
@@ -35,6 +36,7 @@ std::unique_ptr<Store> ComposeRoles(std::shared_ptr<Pool> pool, int schema_versi
   parts.artifacts = R::Artifacts(*pool);
   parts.webhooks = R::Webhooks(*pool);
   parts.workers = R::Workers(*pool);
+  parts.retention = R::Retention(*pool);
   parts.connections = std::move(pool);
   return ComposeStore(std::move(parts));
 }

@@ -9,7 +9,7 @@ class ComposedStore final : public Store {
  public:
   explicit ComposedStore(StoreParts p) : p_(std::move(p)) {
     RA_CHECK(p_.health && p_.rewards && p_.jobs && p_.leases && p_.tasks && p_.artifacts && p_.webhooks &&
-             p_.workers);
+             p_.workers && p_.retention);
   }
   std::string Backend() const override { return p_.health->Backend(); }
   int SchemaVersion() const override { return p_.health->SchemaVersion(); }
@@ -99,6 +99,19 @@ class ComposedStore final : public Store {
   Result<std::vector<WorkerRecord>> ListWorkers(double live_within_s) override {
     return p_.workers->ListWorkers(live_within_s);
   }
+
+  Status DeleteJob(std::string_view id) override { return p_.retention->DeleteJob(id); }
+  Result<std::vector<std::string>> DeleteJobs(const std::vector<std::string>& ids) override {
+    return p_.retention->DeleteJobs(ids);
+  }
+  Result<JobRecord> SetPinned(std::string_view id, bool pinned) override { return p_.retention->SetPinned(id, pinned); }
+  Result<std::vector<GcCandidate>> GcCandidates(std::int64_t after_seq, int limit) override {
+    return p_.retention->GcCandidates(after_seq, limit);
+  }
+  Result<std::int64_t> DataBytes() override { return p_.retention->DataBytes(); }
+  Result<StoreStats> Stats() override { return p_.retention->Stats(); }
+  Status RecordGc(std::int64_t deleted) override { return p_.retention->RecordGc(deleted); }
+  Status ReclaimSpace(bool rewrite) override { return p_.retention->ReclaimSpace(rewrite); }
 
  private:
   StoreParts p_;

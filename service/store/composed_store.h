@@ -19,6 +19,7 @@ struct StoreParts {
   std::unique_ptr<ArtifactStore> artifacts;
   std::unique_ptr<WebhookOutbox> webhooks;
   std::unique_ptr<WorkerRegistry> workers;
+  std::unique_ptr<JobRetention> retention;
 };
 
 // Every part must be set.

@@ -9,7 +9,7 @@ namespace {
 
 // The schema, once: each migration's DDL in the SQL both dialects read alike, with the
 // column types they spell differently as placeholders (SqlDialect).
-constexpr std::array<Migration, 6> kMigrations = {{
+constexpr std::array<Migration, 7> kMigrations = {{
     {1, "rewards, jobs, job_rewards, artifacts",
      R"sql(
 CREATE TABLE rewards (
@@ -129,6 +129,16 @@ CREATE TABLE tasks (
 CREATE INDEX tasks_queue ON tasks (job_id, state, seq);
 CREATE INDEX tasks_lease ON tasks (state, lease_expires_ms);
 )sql"},
+    // Retention (docs/operations.md, "Retention"): `from_job` is the job a later one builds
+    // on, a column so "is this job still used?" is an index lookup; stores written before
+    // this version learn it from their train jobs' configs, where it was kept.
+    {7, "retention: pinned jobs and the job each one builds on",
+     R"sql(
+ALTER TABLE jobs ADD COLUMN pinned INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE jobs ADD COLUMN from_job TEXT;
+UPDATE jobs SET from_job = {CONFIG_FROM_JOB} WHERE kind = 'train' AND config LIKE '%"from_job"%';
+CREATE INDEX jobs_from_job ON jobs (from_job);
+)sql"},
 }};
 
 void ReplaceAll(std::string& text, std::string_view from, std::string_view to) {
@@ -149,6 +159,7 @@ std::string MigrationDdl(const Migration& m, const SqlDialect& d) {
   ReplaceAll(sql, "{REAL}", d.real);
   ReplaceAll(sql, "{BIGINT}", d.bigint);
   ReplaceAll(sql, "{BYTES}", d.bytes);
+  ReplaceAll(sql, "{CONFIG_FROM_JOB}", d.config_from_job);
   return sql;
 }
 

@@ -30,6 +30,7 @@ struct SqlDialect {
   const char* real;        // {REAL}: a double
   const char* bigint;      // {BIGINT}: a 64-bit integer (Unix ms, sizes)
   const char* bytes;       // {BYTES}: raw bytes
+  const char* config_from_job;  // {CONFIG_FROM_JOB}: the text of jobs.config's "from_job" member
 };
 // `m`'s DDL in dialect `d`.
 std::string MigrationDdl(const Migration& m, const SqlDialect& d);

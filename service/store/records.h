@@ -58,6 +58,7 @@ struct JobRecord {
   bool cancel_requested = false;     // a cancel arrived while running
   int crashes = 0;                   // attempts that ended without an outcome (crash, lost lease, restart)
   std::string lease_owner;           // worker holding the running job's lease; empty otherwise
+  bool pinned = false;               // kept by retention (job_retention.h) until unpinned
 };
 
 // A claim under a lease: the worker must renew it (heartbeat) before it expires, or the
@@ -87,6 +88,7 @@ struct NewJob {
   std::string config_json;
   std::string config_hash;
   std::vector<std::string> reward_ids;  // stored specs the job uses (blocks their DELETE)
+  std::string from_job;                 // the job whose result this one builds on (keeps it from retention)
 };
 
 struct ArtifactRecord {

@@ -10,7 +10,7 @@ namespace ra::service {
 
 inline constexpr const char* kJobColumns =
     "seq, id, kind, state, progress, eta_s, created_at, started_at, finished_at, config, "
-    "config_hash, result, error, attempts, cancel_requested, crashes, lease_owner";
+    "config_hash, result, error, attempts, cancel_requested, crashes, lease_owner, pinned";
 inline constexpr const char* kRewardColumns = "seq, id, name, source, params, spec, created_at";
 inline constexpr const char* kArtifactColumns = "id, job_id, name, kind, content_type, size, created_at";
 inline constexpr const char* kTaskColumns = "job_id, key, spec, state, owner, attempts, result, error";
@@ -25,7 +25,8 @@ template <class Row>
 JobRecord DecodeJob(const Row& r) {
   return {r.Int(0), r.Text(1), r.Text(2), ParseJobState(r.Text(3)).value_or(JobState::kFailed),
           r.Real(4), r.OptionalReal(5), r.Text(6), r.Text(7), r.Text(8), r.Text(9), r.Text(10), r.Text(11),
-          r.Text(12), static_cast<int>(r.Int(13)), r.Int(14) != 0, static_cast<int>(r.Int(15)), r.Text(16)};
+          r.Text(12), static_cast<int>(r.Int(13)), r.Int(14) != 0, static_cast<int>(r.Int(15)), r.Text(16),
+          r.Int(17) != 0};
 }
 
 template <class Row>

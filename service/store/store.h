@@ -12,6 +12,7 @@
 #include "common/error.h"
 #include "service/store/artifact_store.h"
 #include "service/store/job_leases.h"
+#include "service/store/job_retention.h"
 #include "service/store/job_queue.h"
 #include "service/store/records.h"
 #include "service/store/reward_store.h"
@@ -31,7 +32,8 @@ class Store : public StoreHealth,
               public TaskQueue,
               public ArtifactStore,
               public WebhookOutbox,
-              public WorkerRegistry {
+              public WorkerRegistry,
+              public JobRetention {
  public:
   using JobLeases::ClaimNextJob;
   using JobLeases::RecoverAbandoned;

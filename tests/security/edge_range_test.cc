@@ -104,7 +104,7 @@ class EdgeRangeHttp : public ::testing::Test {
     {
       auto store = OpenSqliteStore(db);
       ASSERT_TRUE(store) << store.error().message;
-      auto job = (*store)->InsertJob(NewJob{"job_range1", "test", R"({"duration_ms":1})", "h-range", {}}, 10);
+      auto job = (*store)->InsertJob(NewJob{"job_range1", "test", R"({"duration_ms":1})", "h-range", {}, ""}, 10);
       ASSERT_TRUE(job);
       auto claimed = (*store)->ClaimNextJob();
       ASSERT_TRUE(claimed && claimed->has_value());

@@ -26,7 +26,7 @@ std::string RandomBytes(std::size_t n) {
 std::pair<std::string, std::string> StoreArtifact(const std::string& db, const std::string& data) {
   auto store = OpenSqliteStore(db);
   EXPECT_TRUE(store) << store.error().message;
-  auto job = (*store)->InsertJob(NewJob{"job_stream1", "test", R"({"duration_ms":1})", "h-stream", {}}, 10);
+  auto job = (*store)->InsertJob(NewJob{"job_stream1", "test", R"({"duration_ms":1})", "h-stream", {}, ""}, 10);
   EXPECT_TRUE(job);
   auto claimed = (*store)->ClaimNextJob();
   EXPECT_TRUE(claimed && claimed->has_value());

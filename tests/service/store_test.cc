@@ -25,7 +25,7 @@ std::unique_ptr<Store> Open(const TempDir& dir) {
 
 NewJob Job(std::string kind = "rank", std::string config = R"({"a":1})") {
   static int n = 0;
-  return NewJob{"job_test" + std::to_string(++n), std::move(kind), std::move(config), "h1", {}};
+  return NewJob{"job_test" + std::to_string(++n), std::move(kind), std::move(config), "h1", {}, ""};
 }
 
 TEST(SqliteStore, CreatesSchemaAtLatestVersionInWalMode) {

@@ -17,9 +17,9 @@ target_compile_definitions(ra_pg_test_db PRIVATE
 target_link_libraries(ra_pg_test_db PUBLIC ra_service)
 
 add_executable(store_contract_test store_contract_test.cc store_postgres_test.cc store_schema_test.cc
-  job_rules_test.cc)
+  job_rules_test.cc store_retention_test.cc)
 target_compile_options(store_contract_test PRIVATE ${RA_WARNINGS})
-target_link_libraries(store_contract_test PRIVATE ra_pg_test_db ra_service GTest::gtest_main)
+target_link_libraries(store_contract_test PRIVATE ra_pg_test_db ra_service SQLite::SQLite3 GTest::gtest_main)
 ra_precompile(store_contract_test <gtest/gtest.h>)
 target_compile_definitions(store_contract_test PRIVATE
   RA_SOURCE_DIR="${PROJECT_SOURCE_DIR}" RA_BINARY_DIR="${PROJECT_BINARY_DIR}")

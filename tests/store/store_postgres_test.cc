@@ -71,7 +71,7 @@ TEST(PostgresStore, AnOpenStoreReconnectsAfterTheDatabaseRestarts) {
   if (cluster.url.empty()) GTEST_SKIP() << "PostgreSQL store tests skipped: " << cluster.unavailable;
   auto store = OpenStore(cluster.url, 2);
   ASSERT_TRUE(store) << store.error().message;
-  auto job = (*store)->InsertJob({"job_restart1", "rank", "{}", "h", {}}, 10);
+  auto job = (*store)->InsertJob({"job_restart1", "rank", "{}", "h", {}, ""}, 10);
   ASSERT_TRUE(job);
   ASSERT_TRUE((*store)->ClaimNextJob(LeaseRequest{"w", 60})->has_value());
   ASSERT_EQ(testing::PgClusterScript("restart", state.path().string()), 0);

@@ -42,9 +42,10 @@ class Jobs final : public JobQueue {
       RA_ASSIGN_OR_RETURN(const std::int64_t queued, Queued(c));
       if (queued >= max_queued) return QueueFull(queued);
       const std::string now = NowRfc3339();
-      RA_TRY(c.Exec("INSERT INTO jobs (id, kind, state, config, config_hash, created_at, updated_at)"
-                    " VALUES ($1, $2, 'queued', $3, $4, $5, $5)",
-                    {Text(job.id), Text(job.kind), Text(job.config_json), Text(job.config_hash), Text(now)}));
+      RA_TRY(c.Exec("INSERT INTO jobs (id, kind, state, config, config_hash, created_at, updated_at, from_job)"
+                    " VALUES ($1, $2, 'queued', $3, $4, $5, $5, $6)",
+                    {Text(job.id), Text(job.kind), Text(job.config_json), Text(job.config_hash), Text(now),
+                     TextOrNull(job.from_job)}));
       for (const std::string& rid : job.reward_ids) {
         RA_TRY(c.Exec("INSERT INTO job_rewards (job_id, reward_id) VALUES ($1, $2)"
                       " ON CONFLICT (job_id, reward_id) DO NOTHING",

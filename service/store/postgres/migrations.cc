@@ -10,7 +10,7 @@ namespace {
 // PostgreSQL's spelling: identity keys, DOUBLE PRECISION (PostgreSQL's REAL is single
 // precision), BIGINT for milliseconds and sizes, BYTEA for artifact bytes.
 constexpr SqlDialect kPostgres = {"BIGINT GENERATED ALWAYS AS IDENTITY PRIMARY KEY", "BIGSERIAL PRIMARY KEY",
-                                  "DOUBLE PRECISION", "BIGINT", "BYTEA"};
+                                  "DOUBLE PRECISION", "BIGINT", "BYTEA", "(config::jsonb ->> 'from_job')"};
 
 // An arbitrary constant naming "rewardaudit schema migration" among advisory locks.
 constexpr std::int64_t kMigrationLock = 0x7261'6d69'6772;

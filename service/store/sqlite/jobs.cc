@@ -45,10 +45,10 @@ class Jobs final : public JobQueue {
     const std::string now = NowRfc3339();
     {
       RA_TRY_STMT(ins, *c,
-                  "INSERT INTO jobs (id, kind, state, config, config_hash, created_at, updated_at) "
-                  "VALUES (?, ?, 'queued', ?, ?, ?, ?)");
+                  "INSERT INTO jobs (id, kind, state, config, config_hash, created_at, updated_at, from_job) "
+                  "VALUES (?, ?, 'queued', ?, ?, ?, ?, ?)");
       ins.Bind(1, job.id).Bind(2, job.kind).Bind(3, job.config_json).Bind(4, job.config_hash);
-      ins.Bind(5, now).Bind(6, now);
+      ins.Bind(5, now).Bind(6, now).BindTextOrNull(7, job.from_job);
       RA_TRY(ins.Run());
     }
     for (const std::string& rid : job.reward_ids) {

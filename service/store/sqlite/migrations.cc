@@ -10,7 +10,7 @@ namespace {
 // SQLite's spelling: INTEGER PRIMARY KEY is the rowid, every integer is 64 bits, REAL is
 // a double.
 constexpr SqlDialect kSqlite = {"INTEGER PRIMARY KEY", "INTEGER PRIMARY KEY AUTOINCREMENT", "REAL", "INTEGER",
-                                "BLOB"};
+                                "BLOB", "json_extract(config, '$.from_job')"};
 
 Result<int> CurrentVersion(Connection& conn) {
   RA_TRY(conn.Exec(kSchemaMigrationsTable));
