@@ -262,7 +262,7 @@ components:
             url: {type: string, format: uri, maxLength: 2048}
     Job:
       type: object
-      required: [id, kind, state, progress, eta_s, created_at, started_at, finished_at, attempts, cancel_requested, links]
+      required: [id, kind, state, progress, eta_s, created_at, started_at, finished_at, attempts, cancel_requested, pinned, links]
       properties:
         id: {type: string}
         kind: {type: string, enum: [rank, train, mpc, tune, gate, study, compare, test]}
@@ -275,6 +275,7 @@ components:
         attempts: {type: integer, description: Times a worker claimed it (2 after a crash and re-run).}
         crashes: {type: integer, description: 'Attempts that ended without an outcome (worker crash, lost lease, server restart); at max_attempts the job fails with "crashed N times: <cause>".'}
         cancel_requested: {type: boolean}
+        pinned: {type: boolean, description: "Kept by retention (GC and DELETE refuse it) until unpinned: POST and DELETE /v1/jobs/{id}/pin."}
         config: {type: object, description: The normalised config (absent in listings).}
         result:
           description: "rank: a RankResult (ranking, failed, references, adaptive, config, wall_s, candidate_cpu_s, sim_steps, ladder); train: reward, training, evaluation, model; mpc: tracks; tune: best, trace, …; gate: verdict, reasons, rules, candidate, baseline, ranking, config; study: the study's results.json (config, speed_ladder, budget_ladder, rollouts, compute); compare: a CompareResult (absent in listings)."
@@ -682,6 +683,8 @@ components:
             backend: {type: string}
             schema_version: {type: integer}
             ok: {type: boolean}
+            size_bytes: {type: integer, description: "Bytes the store occupies (SQLite: the file's pages; PostgreSQL: its tables); absent when the store did not answer."}
+            last_gc: {type: [string, "null"], format: date-time, description: "The last GC pass on this store (rewardaudit gc or the server's --retention-interval); null: never."}
         kinds: {type: array, items: {type: string}}
         workers: {type: integer}
         executor:
@@ -874,7 +877,7 @@ paths:
           content:
             application/json:
               schema: {$ref: '#/components/schemas/Health'}
-              example: {status: ok, version: 0.1.0, store: {backend: sqlite, schema_version: 5, ok: true}, kinds: [gate, mpc, rank, train, tune], workers: 1, auth: false}
+              example: {status: ok, version: 0.1.0, store: {backend: sqlite, schema_version: 7, ok: true, size_bytes: 1355776, last_gc: null}, kinds: [gate, mpc, rank, train, tune], workers: 1, auth: false}
         '503': {$ref: '#/components/responses/Unavailable'}
   /v1/limits:
     get:
@@ -1115,7 +1118,7 @@ paths:
           content:
             application/json:
               schema: {$ref: '#/components/schemas/Job'}
-              example: {id: job_53647c0b6d99e52c, kind: rank, state: queued, progress: 0, eta_s: null, created_at: "2026-12-12T11:30:43.431Z", started_at: null, finished_at: null, attempts: 0, cancel_requested: false, config: {kind: rank}, result: null, error: null, links: {self: /v1/jobs/job_53647c0b6d99e52c}}
+              example: {id: job_53647c0b6d99e52c, kind: rank, state: queued, progress: 0, eta_s: null, created_at: "2026-12-12T11:30:43.431Z", started_at: null, finished_at: null, attempts: 0, cancel_requested: false, pinned: false, config: {kind: rank}, result: null, error: null, links: {self: /v1/jobs/job_53647c0b6d99e52c}}
         '200':
           description: An identical succeeded job (`cached` is true).
           content:
@@ -1145,7 +1148,7 @@ paths:
           content:
             application/json:
               schema: {$ref: '#/components/schemas/JobList'}
-              example: {jobs: [{id: job_53647c0b6d99e52c, kind: rank, state: running, progress: 0.4, eta_s: 3.2, created_at: "2026-12-12T11:30:43.431Z", started_at: "2026-12-12T11:30:43.437Z", finished_at: null, attempts: 1, cancel_requested: false, links: {self: /v1/jobs/job_53647c0b6d99e52c}}], next_page_token: null}
+              example: {jobs: [{id: job_53647c0b6d99e52c, kind: rank, state: running, progress: 0.4, eta_s: 3.2, created_at: "2026-12-12T11:30:43.431Z", started_at: "2026-12-12T11:30:43.437Z", finished_at: null, attempts: 1, cancel_requested: false, pinned: false, links: {self: /v1/jobs/job_53647c0b6d99e52c}}], next_page_token: null}
         '400': {$ref: '#/components/responses/BadRequest'}
   /v1/jobs/{id}:
     parameters:
@@ -1165,6 +1168,52 @@ paths:
             application/json:
               schema: {$ref: '#/components/schemas/Job'}
         '400': {$ref: '#/components/responses/BadRequest'}
+        '404': {$ref: '#/components/responses/NotFound'}
+    delete:
+      operationId: deleteJob
+      summary: "Delete a finished job with its artifacts (its model among them), tasks and webhook deliveries; 409 while it is queued or running (cancel it first), pinned, or a later job's from_job names it."
+      security: [{bearer: []}]
+      responses:
+        '200':
+          description: Deleted. Its space is free for new rows at once; a SQLite file shrinks at the next GC pass (incremental vacuum).
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [id, deleted]
+                properties:
+                  id: {type: string}
+                  deleted: {type: boolean}
+              example: {id: job_53647c0b6d99e52c, deleted: true}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409': {$ref: '#/components/responses/Conflict'}
+  /v1/jobs/{id}/pin:
+    parameters:
+      - {$ref: '#/components/parameters/Id'}
+    post:
+      operationId: pinJob
+      summary: Pin a job (any state) so neither GC nor DELETE removes it.
+      security: [{bearer: []}]
+      responses:
+        '200':
+          description: The job, pinned (without config and result, as in listings).
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Job'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
+        '404': {$ref: '#/components/responses/NotFound'}
+    delete:
+      operationId: unpinJob
+      summary: Unpin a job; retention may delete it again.
+      security: [{bearer: []}]
+      responses:
+        '200':
+          description: The job, unpinned (without config and result, as in listings).
+          content:
+            application/json:
+              schema: {$ref: '#/components/schemas/Job'}
+        '401': {$ref: '#/components/responses/Unauthorized'}
         '404': {$ref: '#/components/responses/NotFound'}
   /v1/jobs/{id}/verdict:
     parameters:

@@ -30,6 +30,11 @@ HttpResponse ListJobs(ServiceContext& ctx, const HttpRequest& req);
 HttpResponse GetJob(ServiceContext& ctx, const HttpRequest& req);
 HttpResponse CancelJob(ServiceContext& ctx, const HttpRequest& req);
 
+// api/handlers_retention.cc
+HttpResponse DeleteJob(ServiceContext& ctx, const HttpRequest& req);
+HttpResponse PinJob(ServiceContext& ctx, const HttpRequest& req);
+HttpResponse UnpinJob(ServiceContext& ctx, const HttpRequest& req);
+
 // api/handlers_artifacts.cc
 HttpResponse ListArtifacts(ServiceContext& ctx, const HttpRequest& req);
 HttpResponse GetJobArtifact(ServiceContext& ctx, const HttpRequest& req);

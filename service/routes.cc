@@ -45,6 +45,9 @@ void RegisterAllRoutes(Router& router, ServiceContext& ctx) {
   router.Add("GET",    "/assets/{name}",                 on(ServeAsset), kOpen);
   router.Add("GET",    "/v1/jobs/{id}/plots/{name}.svg", plot);
   router.Add("POST",   "/v1/compare",                    on(Compare));
+  router.Add("DELETE", "/v1/jobs/{id}",                  on(DeleteJob), kMutating);
+  router.Add("POST",   "/v1/jobs/{id}/pin",              on(PinJob), kMutating);
+  router.Add("DELETE", "/v1/jobs/{id}/pin",              on(UnpinJob), kMutating);
 }
 
 }  // namespace ra::service

@@ -19,16 +19,24 @@ ModelCache::ModelCache(ArtifactStore& store) : store_(store) {}
 ModelCache::~ModelCache() = default;
 
 Result<std::shared_ptr<const ModelCache::Entry>> ModelCache::Load(std::string_view id) {
+  std::shared_ptr<const Entry> hit;
   {
     std::lock_guard lock(mu_);
     for (auto it = entries_.begin(); it != entries_.end(); ++it) {
       if ((*it)->artifact_id == id || (*it)->job_id == id) {
-        auto e = *it;
+        hit = *it;
         entries_.erase(it);
-        entries_.push_front(e);
-        return e;
+        break;
       }
     }
+  }
+  if (hit) {
+    // Its job may have been deleted since (retention): the artifact's row says so.
+    auto still = store_.GetArtifactInfo(hit->artifact_id);
+    if (!still) return std::unexpected(still.error());
+    std::lock_guard lock(mu_);
+    entries_.push_front(hit);
+    return hit;
   }
   std::string artifact_id(id);
   if (id.starts_with("job_")) {

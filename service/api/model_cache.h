@@ -1,5 +1,6 @@
 // Trained networks for POST /v1/models/{id}/act: loaded from their artifact once and kept
-// (artifacts never change), at most kCapacity of them. {id} is the model artifact's id or
+// (artifacts never change; a hit is checked to be still stored, since retention deletes
+// them), at most kCapacity of them. {id} is the model artifact's id or
 // the id of the train job that produced it.
 #pragma once
 

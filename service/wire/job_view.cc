@@ -34,6 +34,8 @@ std::string JobJson(const JobRecord& job, const JobViewOptions& options) {
   out += ",\"crashes\":" + std::to_string(job.crashes);
   out += ",\"cancel_requested\":";
   out += job.cancel_requested ? "true" : "false";
+  out += ",\"pinned\":";
+  out += job.pinned ? "true" : "false";
   if (options.config) out += ",\"config\":" + (job.config_json.empty() ? std::string("null") : job.config_json);
   if (options.result) {
     out += ",\"result\":" + (job.result_json.empty() ? std::string("null") : job.result_json);
