@@ -54,6 +54,7 @@ Result<std::unique_ptr<Service>> Service::Create(ServiceConfig config) {
     s->workers_ = std::make_unique<WorkerPool>(s->config_, *s->store_, s->kinds_, s->metrics_, s->events_);
   }
   s->webhooks_ = std::make_unique<WebhookDispatcher>(s->config_.webhooks, *s->store_, s->events_);
+  s->retention_ = std::make_unique<RetentionLoop>(s->config_.retention, *s->store_, s->events_);
   s->context_.reset(new ServiceContext{s->config_, *s->store_, s->metrics_, s->kinds_, *s->workers_, s->events_,
                                        s->shutting_down_});
   RegisterAllRoutes(s->router_, *s->context_);
@@ -75,6 +76,7 @@ Result<int> Service::Start() {
   bound_port_->store(port_);
   workers_->Start();
   webhooks_->Start();
+  retention_->Start();
   serve_thread_ = std::thread([this] { http_->Serve(); });
   started_ = true;
   if (!http_->WaitUntilServing(10.0)) {
@@ -95,6 +97,7 @@ void Service::Shutdown() {
                             std::chrono::duration<double>(std::max(0.0, config_.shutdown_grace_s)));
   shutting_down_.store(true);
   events_.Shutdown();  // long polls answer now
+  if (retention_) retention_->Stop();  // waits for a pass under way to finish
   if (http_) http_->Stop();
   if (serve_thread_.joinable()) serve_thread_.join();
   if (workers_) workers_->Shutdown();

@@ -17,6 +17,7 @@
 #include "service/http/metrics.h"
 #include "service/http/request_pipeline.h"
 #include "service/http/router.h"
+#include "service/retention_loop.h"
 #include "service/server_lock.h"
 #include "service/service_config.h"
 #include "service/service_context.h"
@@ -42,6 +43,7 @@ class Service {
   Store& store() { return *store_; }
   const ServiceConfig& config() const { return config_; }
   const JobKindRegistry& kinds() const { return kinds_; }
+  const RetentionLoop& retention() const { return *retention_; }
 
  private:
   explicit Service(ServiceConfig config) : config_(std::move(config)) {}
@@ -55,6 +57,7 @@ class Service {
   std::atomic<bool> shutting_down_{false};
   std::unique_ptr<JobExecutor> workers_;
   std::unique_ptr<WebhookDispatcher> webhooks_;
+  std::unique_ptr<RetentionLoop> retention_;
   std::unique_ptr<ServiceContext> context_;
   Router router_;
   std::unique_ptr<RequestPipeline> pipeline_;

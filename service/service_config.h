@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "service/http/http_server.h"
+#include "service/store/retention_gc.h"
 #include "service/webhooks/webhook_dispatcher.h"
 #include "service/worker/lease_defaults.h"
 
@@ -52,6 +53,13 @@ struct WorkerProcessConfig {
   std::string fault_marker;
 };
 
+// The server's periodic GC (docs/operations.md, "Retention"): off unless a limit is set.
+struct RetentionConfig {
+  RetentionPolicy policy;    // both limits 0 (the default): nothing is ever deleted
+  double interval_s = 3600;  // between passes (the first at start), s; 0 = no passes
+  bool On() const { return !policy.Off() && interval_s > 0; }
+};
+
 struct ServiceConfig {
   std::string db_path = "rewardaudit.db";  // SQLite file (created when missing) or postgresql:// URL
   HttpServerOptions http;                  // host, port, body limit, threads
@@ -69,6 +77,7 @@ struct ServiceConfig {
   double progress_interval_s = 0.25;       // least time between progress writes of a job
   JobLimits limits;
   WebhookConfig webhooks;                  // job-end notifications; off while allow is empty
+  RetentionConfig retention;               // periodic GC of finished jobs; off by default
   std::vector<std::shared_ptr<const JobKind>> extra_kinds;  // tests add kinds here
 };
 
