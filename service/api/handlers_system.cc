@@ -4,17 +4,28 @@
 #include "common/version.h"
 #include "service/http/api_error.h"
 #include "service/handlers.h"
+#include "service/http/store_metrics.h"
 #include "service/jobs/work_caps.h"
+#include "service/store/time_util.h"
 
 namespace ra::service {
 
 HttpResponse GetHealth(ServiceContext& ctx, const HttpRequest&) {
   const auto ping = ctx.store.Ping();
   nlohmann::json kinds = ctx.kinds.Names();
+  nlohmann::json store = {{"backend", ctx.store.Backend()}, {"schema_version", ctx.store.SchemaVersion()}, {"ok", ping.has_value()}};
+  if (ping) {
+    if (auto stats = ctx.store.Stats()) {
+      store["size_bytes"] = stats->disk_bytes;
+      store["last_gc"] = stats->last_gc_ms > 0 ? nlohmann::json(FormatRfc3339(std::chrono::system_clock::time_point(
+                                                     std::chrono::milliseconds(stats->last_gc_ms))))
+                                               : nlohmann::json(nullptr);
+    }
+  }
   nlohmann::json body = {
       {"status", ping ? (ctx.shutting_down.load() ? "shutting_down" : "ok") : "degraded"},
       {"version", Version()},
-      {"store", {{"backend", ctx.store.Backend()}, {"schema_version", ctx.store.SchemaVersion()}, {"ok", ping.has_value()}}},
+      {"store", store},
       {"kinds", kinds},
       {"workers", ctx.config.workers},
       {"executor", ctx.workers.Describe()},
@@ -77,6 +88,7 @@ HttpResponse GetMetrics(ServiceContext& ctx, const HttpRequest&) {
   HttpResponse r;
   r.content_type = "text/plain; version=0.0.4; charset=utf-8";
   r.body = ctx.metrics.Render(counts ? *counts : std::vector<JobCount>{}, queued ? *queued : 0);
+  if (auto stats = ctx.store.Stats()) r.body += RenderStoreMetrics(*stats);
   return r;
 }
 

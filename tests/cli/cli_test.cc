@@ -486,6 +486,26 @@ TEST(Cli, BackupAndRestoreRefuseWrongInputs) {
   std::filesystem::remove_all(dir);
 }
 
+// gc's exit codes: 0 for a pass that ran, 1 for a store that failed, 2 for nothing to do
+// or a store that cannot be named (deleting is tests/service/retention_test.cc).
+TEST(Cli, GcExitCodes) {
+  const auto dir = TempDir("gc");
+  const std::string db = (dir / "gc.db").string();
+  const Output none = RunCli("gc --db " + db, true);
+  EXPECT_EQ(none.exit_code, 2) << none.out;
+  EXPECT_NE(none.out.find("--max-age-days"), std::string::npos) << none.out;
+  EXPECT_FALSE(std::filesystem::exists(db));  // nothing opened
+  EXPECT_EQ(RunCli("gc --db ftp://host/x --max-age-days 1").exit_code, 2);
+  EXPECT_EQ(RunCli("gc --db " + db + " --max-age-days -1").exit_code, 2);
+  EXPECT_EQ(RunCli("gc --db " + (dir / "no" / "such" / "dir.db").string() + " --max-age-days 1").exit_code, 1);
+  const Output ran = RunCli("gc --db " + db + " --max-age-days 30 --max-store-mb 10 --json");
+  ASSERT_EQ(ran.exit_code, 0) << ran.out;
+  const auto report = nlohmann::json::parse(ran.out, nullptr, false);
+  EXPECT_TRUE(report["deleted"].empty()) << ran.out;
+  EXPECT_EQ(report["dry_run"], false);
+  std::filesystem::remove_all(dir);
+}
+
 namespace {
 
 // The rows of docs/service.md's settings table (generated from the settings table and
