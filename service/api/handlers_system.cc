@@ -13,13 +13,14 @@ namespace ra::service {
 HttpResponse GetHealth(ServiceContext& ctx, const HttpRequest&) {
   const auto ping = ctx.store.Ping();
   nlohmann::json kinds = ctx.kinds.Names();
-  nlohmann::json store = {{"backend", ctx.store.Backend()}, {"schema_version", ctx.store.SchemaVersion()}, {"ok", ping.has_value()}};
+  nlohmann::json store = {
+      {"backend", ctx.store.Backend()}, {"schema_version", ctx.store.SchemaVersion()}, {"ok", ping.has_value()}};
+  // Only from a store that answered: a probe of a store that is down must not wait twice.
   if (ping) {
     if (auto stats = ctx.store.Stats()) {
       store["size_bytes"] = stats->disk_bytes;
-      store["last_gc"] = stats->last_gc_ms > 0 ? nlohmann::json(FormatRfc3339(std::chrono::system_clock::time_point(
-                                                     std::chrono::milliseconds(stats->last_gc_ms))))
-                                               : nlohmann::json(nullptr);
+      const std::chrono::system_clock::time_point last{std::chrono::milliseconds(stats->last_gc_ms)};
+      store["last_gc"] = stats->last_gc_ms > 0 ? nlohmann::json(FormatRfc3339(last)) : nlohmann::json(nullptr);
     }
   }
   nlohmann::json body = {

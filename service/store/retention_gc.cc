@@ -8,12 +8,13 @@
 namespace ra::service {
 namespace {
 
-// Walks every candidate oldest first, a page at a time, handing `choose` each one; the
-// chosen ones of a page are deleted (unless a dry run) before the next page is read.
-template <class Choose>
-Status Sweep(JobRetention& store, const GcOptions& o, GcReport& report, Choose&& choose) {
+// Walks the candidates oldest first, a page at a time, handing `choose` each one, until
+// they run out or `done()`; the chosen ones of a page are deleted (unless a dry run)
+// before the next page is read.
+template <class Choose, class Done>
+Status Sweep(JobRetention& store, const GcOptions& o, GcReport& report, Choose&& choose, Done&& done) {
   std::int64_t after = 0;
-  for (;;) {
+  while (!done()) {
     RA_ASSIGN_OR_RETURN(auto page, store.GcCandidates(after, o.batch));
     if (page.empty()) return {};
     after = page.back().seq;
@@ -32,13 +33,14 @@ Status Sweep(JobRetention& store, const GcOptions& o, GcReport& report, Choose&&
     std::vector<std::string> ids;
     for (const auto& c : picked) ids.push_back(c.id);
     RA_ASSIGN_OR_RETURN(const auto gone, store.DeleteJobs(ids));
-    const std::unordered_set<std::string> done(gone.begin(), gone.end());
+    const std::unordered_set<std::string> deleted(gone.begin(), gone.end());
     for (auto& c : picked) {
-      if (!done.contains(c.id)) continue;  // pinned or used since it was listed
+      if (!deleted.contains(c.id)) continue;  // pinned or used since it was listed
       report.freed_bytes += c.bytes;
       report.deleted.push_back(std::move(c));
     }
   }
+  return {};
 }
 
 }  // namespace
@@ -59,7 +61,7 @@ Result<GcReport> RunGc(JobRetention& store, const GcOptions& o) {
       if (c.finished_at.empty() || c.finished_at >= cutoff) return false;
       chosen.insert(c.id);
       return true;
-    }));
+    }, [] { return false; }));
   }
   if (p.max_store_mb > 0) {
     const std::int64_t limit = p.max_store_mb * 1024 * 1024;
@@ -70,7 +72,7 @@ Result<GcReport> RunGc(JobRetention& store, const GcOptions& o) {
       chosen.insert(c.id);
       held -= c.bytes;
       return true;
-    }));
+    }, [&] { return held <= limit; }));
   }
   report.disk_bytes_after = report.disk_bytes_before;
   if (o.dry_run) return report;

@@ -15,12 +15,12 @@ Result<std::unique_ptr<Store>> OpenSqliteStore(const std::string& path, const Sq
   }
   auto writer = Connection::Open(path, false, options.busy_timeout_ms);
   if (!writer) return std::unexpected(writer.error());
-  // WAL: readers never block the writer; NORMAL sync is crash-safe in WAL mode (a
-  // power loss may drop the last commits, never corrupt the file).
   // auto_vacuum first: it takes effect only on a file without tables (a new store); an
   // older store keeps its mode until `rewardaudit gc --vacuum` (docs/operations.md,
   // "Retention").
   RA_TRY((*writer)->Exec("PRAGMA auto_vacuum = INCREMENTAL;"));
+  // WAL: readers never block the writer; NORMAL sync is crash-safe in WAL mode (a
+  // power loss may drop the last commits, never corrupt the file).
   RA_TRY((*writer)->Exec("PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON;"));
   auto version = sqlite::ApplyMigrations(**writer);
   if (!version) return std::unexpected(version.error());
