@@ -68,7 +68,7 @@ int RunGcCommand(const GcArgs& a) {
   return kExitOk;
 }
 
-CommandRegistrar reg("gc", [](CLI::App& app, CliContext& ctx) {
+CommandRegistrar gc_command("gc", [](CLI::App& app, CliContext& ctx) {
   auto args = std::make_shared<GcArgs>();
   CLI::App* sub = app.add_subcommand(
       "gc", "Delete finished jobs by age and store size, oldest first (never pinned ones, nor one a later job uses)");
