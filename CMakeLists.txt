@@ -69,6 +69,12 @@ option(RA_UNITY "Compile each target's sources in batches (unity build)" ON)
 if(RA_UNITY AND NOT DEFINED CMAKE_UNITY_BUILD)
   set(CMAKE_UNITY_BUILD ON)
 endif()
+if(CMAKE_UNITY_BUILD)
+  # A class of a .cc file holding a member of that file's anonymous-namespace type is fine
+  # in its own translation unit; included into a batch, GCC takes the file for a header
+  # and warns (-Wsubobject-linkage), though no other translation unit can see the class.
+  list(APPEND RA_WARNINGS -Wno-subobject-linkage)
+endif()
 set(CMAKE_UNITY_BUILD_BATCH_SIZE 8 CACHE STRING "Sources per unity translation unit")
 # ra_unity_alone(files...): files keeping helpers whose names another file of the target
 # keeps too, in an anonymous namespace: compiled on their own (a unity batch is one

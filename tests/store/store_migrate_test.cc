@@ -191,7 +191,7 @@ TEST(StoreMigrate, SqliteToPostgresAndBackKeepsEveryChecksum) {
     // The identity sequences moved past the copied keys: new rows insert.
     auto store = OpenStore(*pg, 1);
     ASSERT_TRUE(store);
-    EXPECT_TRUE((*store)->InsertJob(NewJob{"job_4", "rank", "{}", "h4", {}}, 10));
+    EXPECT_TRUE((*store)->InsertJob(NewJob{"job_4", "rank", "{}", "h4", {}, ""}, 10));
     EXPECT_TRUE((*store)->AddTasks("job_4", {{"k", "{}"}}));
   }
   testing::DropPgDatabase(cluster.url, *pg);
