@@ -21,8 +21,10 @@ inline double FastAtan2(double y, double x) {
   const double hi = swapped ? ay : (ax == 0 ? 1.0 : ax);
   const double lo = swapped ? ax : ay;
   // t = lo/hi ∈ [0, 1]; above tan(π/8) use atan(t) = π/4 + atan((t−1)/(t+1)).
+  // The operands are selected before the one division: a vectorised loop then divides
+  // once per lane instead of computing both quotients and blending (same bits).
   const bool upper = lo > kTanPi8 * hi;
-  const double t = upper ? (lo - hi) / (lo + hi) : lo / hi;
+  const double t = (upper ? lo - hi : lo) / (upper ? lo + hi : hi);
   const double u = (t * t - kCenter) / kCenter;
   double p = -6.4712679659351124e-12;
   p = p * u + 9.004663681366765e-11;

@@ -168,10 +168,15 @@ StepOutcome LaneEnv::Transit(int action, reward::StepVars* vars) {
 
 StepResult LaneEnv::Step(int action) {
   const auto [ddelta, progress] = Transition(action);
+  // The lookahead angles are computed once, into the reward's inputs, and copied to the
+  // observation (Observe() would build a second array to copy from).
   StepResult r;
-  r.obs = Observe();
   r.vars = CurrentVars(ddelta, progress);
-  std::copy(r.obs.begin() + 2, r.obs.end(), &r.vars[Var::kLook1]);
+  double* look = &r.vars[Var::kLook1];
+  FillLookahead(look);
+  r.obs[0] = std::abs(state_.d);
+  r.obs[1] = state_.psi;
+  std::copy(look, look + 8, r.obs.begin() + 2);
   r.reward = reward_ ? reward_->Evaluate(r.vars) : 0.0;
   r.terminated = state_.terminated;
   r.truncated = state_.truncated;
