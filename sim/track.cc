@@ -90,29 +90,15 @@ Track Track::FromPoints(std::vector<TrackPoint> points, double spacing, StartSta
   t.spacing_ = spacing;
   t.points_ = std::move(points);
   t.start_ = start;
-  t.IndexSegments();
   return t;
 }
 
-void Track::IndexSegments() {
-  const std::size_t n = points_.size() - 1;
-  for (auto* v : {&seg_ax_, &seg_ay_, &seg_ex_, &seg_ey_, &seg_len2_}) v->resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const TrackPoint& a = points_[i];
-    const TrackPoint& b = points_[i + 1];
-    seg_ax_[i] = a.x;
-    seg_ay_[i] = a.y;
-    seg_ex_[i] = b.x - a.x;
-    seg_ey_[i] = b.y - a.y;
-    seg_len2_[i] = seg_ex_[i] * seg_ex_[i] + seg_ey_[i] * seg_ey_[i];
-  }
-}
-
 Track::Foot Track::FootOn(int i, double x, double y) const {
-  const auto k = static_cast<std::size_t>(i);
-  const double ex = seg_ex_[k], ey = seg_ey_[k];
-  const double px = x - seg_ax_[k], py = y - seg_ay_[k];
-  const double t = std::clamp((px * ex + py * ey) / seg_len2_[k], 0.0, 1.0);
+  const TrackPoint& a = points_[static_cast<std::size_t>(i)];
+  const TrackPoint& b = points_[static_cast<std::size_t>(i + 1)];
+  const double ex = b.x - a.x, ey = b.y - a.y;
+  const double px = x - a.x, py = y - a.y;
+  const double t = std::clamp((px * ex + py * ey) / (ex * ex + ey * ey), 0.0, 1.0);
   const double fx = px - t * ex, fy = py - t * ey;  // from foot point to query
   const double side = ex * py - ey * px;  // > 0 when the query is left of the segment
   return {t, fx * fx + fy * fy, side};
@@ -131,65 +117,12 @@ Projection Track::OnSegment(int i, double x, double y) const { return FromFoot(i
 
 Projection Track::Project(double x, double y, int hint) const {
   const int last = size() - 2;
-  if (last + 1 < kProjectWindow) return ProjectWalk(x, y, hint);
-  const int start = std::clamp(hint, 0, last);
-  const int lo = std::clamp(start - kProjectBehind, 0, last + 1 - kProjectWindow);
-  const int hi = lo + kProjectWindow - 1;
-  // The same expressions as ProjectWalk's param and FootOn, for every window segment at
-  // once: the walk's divisions no longer wait for each other.
-  double param[kProjectWindow], t[kProjectWindow], dist2[kProjectWindow], side[kProjectWindow];
-  for (int j = 0; j < kProjectWindow; ++j) {
-    const auto k = static_cast<std::size_t>(lo + j);
-    const double ex = seg_ex_[k], ey = seg_ey_[k];
-    const double px = x - seg_ax_[k], py = y - seg_ay_[k];
-    param[j] = (px * ex + py * ey) / seg_len2_[k];
-    t[j] = std::clamp(param[j], 0.0, 1.0);
-    const double fx = px - t[j] * ex, fy = py - t[j] * ey;
-    dist2[j] = fx * fx + fy * fy;
-    side[j] = ex * py - ey * px;
-  }
-  auto at = [&](int k) { return static_cast<std::size_t>(k - lo); };
-  // ProjectWalk's walk and neighbour descent over the window's values; leaving the
-  // window hands the query to ProjectWalk, which then finds the same answer alone.
-  int i = start;
-  if (param[at(i)] > 1) {
-    while (i < last) {
-      if (i + 1 > hi) return ProjectWalk(x, y, hint);
-      const double next = param[at(i + 1)];
-      if (next < 0) break;
-      ++i;
-      if (next <= 1) break;
-    }
-  } else if (param[at(i)] < 0) {
-    while (i > 0) {
-      if (i - 1 < lo) return ProjectWalk(x, y, hint);
-      const double prev = param[at(i - 1)];
-      if (prev > 1) break;
-      --i;
-      if (prev >= 0) break;
-    }
-  }
-  Projection best = FromFoot(i, Foot{t[at(i)], dist2[at(i)], side[at(i)]});
-  double best_dist2 = dist2[at(i)];
-  for (int step : {-1, +1}) {
-    for (int k = best.index + step; k >= 0 && k <= last; k += step) {
-      if (k < lo || k > hi) return ProjectWalk(x, y, hint);
-      if (dist2[at(k)] >= best_dist2) break;
-      const Projection p = FromFoot(k, Foot{t[at(k)], dist2[at(k)], side[at(k)]});
-      if (std::abs(p.d) >= std::abs(best.d)) break;
-      best = p;
-      best_dist2 = dist2[at(k)];
-    }
-  }
-  return best;
-}
-
-Projection Track::ProjectWalk(double x, double y, int hint) const {
-  const int last = size() - 2;
   int i = std::clamp(hint, 0, last);
   auto param = [&](int k) {
-    const auto j = static_cast<std::size_t>(k);
-    return ((x - seg_ax_[j]) * seg_ex_[j] + (y - seg_ay_[j]) * seg_ey_[j]) / seg_len2_[j];
+    const TrackPoint& a = points_[static_cast<std::size_t>(k)];
+    const TrackPoint& b = points_[static_cast<std::size_t>(k + 1)];
+    const double ex = b.x - a.x, ey = b.y - a.y;
+    return ((x - a.x) * ex + (y - a.y) * ey) / (ex * ex + ey * ey);
   };
   const double t = param(i);
   if (t > 1) {

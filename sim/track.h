@@ -69,22 +69,8 @@ class Track {
   }
 
   // Foot point of (x, y), searching from `hint` (the previous segment index) along the
-  // polyline: O(1) for a car that moves a few samples per step. The feet on a window of
-  // kProjectWindow segments around the hint are computed at once (one vector pass) and the
-  // walk below runs on them; a walk that would leave the window is run by ProjectWalk
-  // instead. Either way the result is ProjectWalk's, bit for bit (docs/environment.md).
+  // polyline: O(1) amortised for a car that moves a few samples per step.
   Projection Project(double x, double y, int hint) const;
-
-  // The walk itself, one segment at a time: forward or backward from `hint` until the
-  // foot lies on a segment (or on the vertex between two), then over neighbours while
-  // they are nearer. Project's reference and fallback.
-  Projection ProjectWalk(double x, double y, int hint) const;
-
-  // Segments in Project's window, and how many of them lie behind the hint: the car moves
-  // speed·dt/spacing segments per step (2 at the defaults), so the window covers a walk of
-  // up to five segments forward and one back, plus the neighbour checked after it.
-  static constexpr int kProjectWindow = 8;
-  static constexpr int kProjectBehind = 1;
 
   // Reference: scan of every segment (for tests).
   Projection ProjectBruteForce(double x, double y) const;
@@ -100,16 +86,11 @@ class Track {
   Foot FootOn(int i, double x, double y) const;
   Projection FromFoot(int i, const Foot& f) const;
   Projection OnSegment(int i, double x, double y) const;
-  // Fills the per-segment geometry below from points_.
-  void IndexSegments();
 
   std::uint64_t seed_ = 0;
   double spacing_ = 0.5;
   std::vector<TrackPoint> points_;
   StartState start_{};
-  // Segment i as structure of arrays: its start a (= point i), its vector e to point i+1
-  // and |e|², computed once so a projection only subtracts the query and divides.
-  std::vector<double> seg_ax_, seg_ay_, seg_ex_, seg_ey_, seg_len2_;
 };
 
 }  // namespace ra::sim

@@ -1,11 +1,12 @@
-// Track::Project (the windowed search) against ProjectWalk (one segment at a time) and the
-// brute-force scan: bit for bit on seeded tracks and on hand-made hard ones (hairpins, a
-// track that comes back close to itself, vertices sharper than any generated bend), with
-// hints near the answer, far behind it and far ahead of it (the window's fallback).
-#include <bit>
+// Track::Project (the walk from the previous segment) against the brute-force scan on
+// seeded tracks and on hand-made hard ones: hairpins, a track that comes back onto itself,
+// vertices sharper than any generated bend; with hints near the answer (a car's), far
+// behind it and far ahead of it.
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <initializer_list>
+#include <utility>
 #include <numbers>
 #include <vector>
 
@@ -38,7 +39,7 @@ Track Hairpin(double r) {
   return FromCurvature(turn_end + 20.0, [=](double s) { return s > 20.0 && s <= turn_end ? 1.0 / r : 0.0; });
 }
 
-// Circles of radius 3 m for 1.8 turns: the last part runs beside the first.
+// Circles of radius 3 m for 1.8 turns: the second lap runs over the first.
 Track Loop() {
   return FromCurvature(2 * std::numbers::pi * 3.0 * 1.8, [](double) { return 1.0 / 3.0; });
 }
@@ -57,80 +58,76 @@ Track Zigzag() {
   return Track::FromPoints(std::move(pts), kSpacing, StartState{});
 }
 
-std::uint64_t Bits(double v) { return std::bit_cast<std::uint64_t>(v); }
-
-void ExpectSameBits(const Projection& a, const Projection& b, const char* where) {
-  ASSERT_EQ(a.index, b.index) << where;
-  ASSERT_EQ(Bits(a.s), Bits(b.s)) << where;
-  ASSERT_EQ(Bits(a.d), Bits(b.d)) << where;
-  ASSERT_EQ(Bits(a.theta), Bits(b.theta)) << where;
-  ASSERT_EQ(Bits(a.kappa), Bits(b.kappa)) << where;
+// A query `off` metres left of the centerline at arc length s.
+std::pair<double, double> Beside(const Track& t, double s, double off) {
+  const TrackPoint p = t.At(s);
+  return {p.x - std::sin(p.theta) * off, p.y + std::cos(p.theta) * off};
 }
 
-// Queries along the track, each within `offset` of the centerline, arriving the way a
-// car's do (`step_min`…`step_max` metres apart) with the previous answer as the hint;
-// every few queries a hint far from the answer. Returns how many queries were checked.
-int CheckAlong(const Track& t, double offset, double step_min, double step_max, std::uint64_t seed) {
+// Queries along the track within `offset` of the centerline, `step_min`…`step_max` metres
+// apart, each with the previous answer as its hint (as a car's arrive), plus hints `far`
+// segments away: the distance found is the global one (ties between feet allowed).
+int CheckAlong(const Track& t, double offset, double step_min, double step_max, std::uint64_t seed,
+               std::initializer_list<int> far) {
   Rng rng(seed);
   int hint = 0, checked = 0;
   for (double s = 0; s < t.length() - 0.1; s += rng.Uniform(step_min, step_max)) {
-    const TrackPoint p = t.At(s);
-    const double off = rng.Uniform(-offset, offset);
-    const double x = p.x - std::sin(p.theta) * off, y = p.y + std::cos(p.theta) * off;
-    const Projection fast = t.Project(x, y, hint);
-    ExpectSameBits(fast, t.ProjectWalk(x, y, hint), "near hint");
-    // Hints far behind (a forward walk beyond the window), far ahead (a backward walk
-    // beyond it), and anywhere.
-    for (int far : {hint - 9, hint - 30, hint + 4, hint + 25, static_cast<int>(rng.Below(static_cast<std::uint32_t>(t.size())))}) {
-      ExpectSameBits(t.Project(x, y, far), t.ProjectWalk(x, y, far), "far hint");
-    }
-    hint = fast.index;
+    const auto [x, y] = Beside(t, s, rng.Uniform(-offset, offset));
+    const double global = std::abs(t.ProjectBruteForce(x, y).d);
+    const Projection local = t.Project(x, y, hint);
+    EXPECT_NEAR(std::abs(local.d), global, 1e-12) << "s " << s << " hint " << hint;
+    for (int f : far) EXPECT_NEAR(std::abs(t.Project(x, y, hint + f).d), global, 1e-12) << "s " << s << " far " << f;
+    hint = local.index;
     ++checked;
   }
   return checked;
 }
 
-TEST(Projection, WindowEqualsWalkBitForBitOnSeededTracks) {
+TEST(Projection, EqualsBruteForceOnSeededTracksFromNearAndFarHints) {
   const EnvConfig c;
   for (std::uint64_t seed = 0; seed < 6; ++seed) {
     const Track t = Track::Generate(seed, c);
     // Car-like steps at 10 m/s (1 m) and at 50 m/s (5 m), inside twice the lane.
-    EXPECT_GT(CheckAlong(t, 3.0, 0.2, 1.5, seed), 100);
-    EXPECT_GT(CheckAlong(t, 3.0, 3.0, 6.0, seed + 100), 100);
+    EXPECT_GT(CheckAlong(t, 3.0, 0.2, 1.5, seed, {-40, -9, 3, 25}), 100);
+    EXPECT_GT(CheckAlong(t, 3.0, 3.0, 6.0, seed + 100, {-40, 25}), 100);
   }
 }
 
-TEST(Projection, WindowEqualsWalkOnHairpinsLoopsAndSharpVertices) {
-  for (const Track& t : {Hairpin(2.0), Hairpin(0.8), Loop(), Zigzag()}) {
-    EXPECT_GT(CheckAlong(t, 1.5, 0.1, 1.2, 7), 20);
-    EXPECT_GT(CheckAlong(t, 0.3, 0.05, 0.4, 8), 50);  // many queries next to the vertices
-  }
+TEST(Projection, EqualsBruteForceNextToSharpVertices) {
+  // Queries on the inside and the outside of ±0.6 rad vertices, where two segments'
+  // feet compete.
+  EXPECT_GT(CheckAlong(Zigzag(), 0.3, 0.05, 0.4, 8, {-30, -6, 4, 20}), 150);
 }
 
-TEST(Projection, EqualsBruteForceWhereTheNearestPointIsUnique) {
-  // Within the lane of a hairpin whose legs are 4 m apart, the nearest centerline point is
-  // on the car's own leg: the local search must find exactly the global one.
-  const Track t = Hairpin(2.0);
-  Rng rng(5);
+TEST(Projection, StaysOnTheCarsOwnLegOfAHairpin) {
+  // Legs 4 m (and 1.6 m) apart: within the lane the nearest centerline point is on the
+  // car's own leg, and the walk from the car's previous segment finds exactly it.
+  EXPECT_GT(CheckAlong(Hairpin(2.0), 1.5, 0.1, 1.2, 7, {}), 50);
+  EXPECT_GT(CheckAlong(Hairpin(0.8), 0.5, 0.1, 1.2, 9, {}), 50);
+}
+
+TEST(Projection, StaysOnTheCarsOwnLapOfATrackThatComesBackOntoItself) {
+  // The second lap of the loop lies on the first: the global nearest point may be on
+  // either lap, the local search keeps the car's (its segment moves by a few per step).
+  const Track t = Loop();
+  Rng rng(4);
   int hint = 0;
-  for (double s = 0; s < t.length() - 0.1; s += rng.Uniform(0.2, 1.5)) {
-    const TrackPoint p = t.At(s);
-    const double off = rng.Uniform(-1.5, 1.5);
-    const double x = p.x - std::sin(p.theta) * off, y = p.y + std::cos(p.theta) * off;
-    const Projection fast = t.Project(x, y, hint);
-    const Projection brute = t.ProjectBruteForce(x, y);
-    ASSERT_NEAR(fast.s, brute.s, 1e-9) << "s " << s;
-    ASSERT_NEAR(fast.d, brute.d, 1e-9) << "s " << s;
-    hint = fast.index;
+  for (double s = 0; s < t.length() - 0.1; s += rng.Uniform(0.2, 1.0)) {
+    const double off = rng.Uniform(-1.0, 1.0);
+    const auto [x, y] = Beside(t, s, off);
+    const Projection p = t.Project(x, y, hint);
+    ASSERT_NEAR(p.s, s, 0.1) << "s " << s;
+    ASSERT_NEAR(p.d, off, 0.05) << "s " << s;
+    hint = p.index;
   }
 }
 
-TEST(Projection, ShortTracksUseTheWalk) {
-  // Fewer segments than the window: Project is the walk itself.
+TEST(Projection, HintsOutsideTheTrackAreClamped) {
   const Track t = Track::FromPoints({{0, 0, 0, 0}, {0.5, 0, 0, 0}, {1.0, 0, 0, 0}}, kSpacing, StartState{});
-  for (int hint : {-3, 0, 1, 5}) ExpectSameBits(t.Project(0.7, 0.2, hint), t.ProjectWalk(0.7, 0.2, hint), "short");
-  EXPECT_EQ(t.Project(0.7, 0.2, 0).index, 1);
-  EXPECT_DOUBLE_EQ(t.Project(0.7, 0.2, 0).d, 0.2);
+  for (int hint : {-3, 0, 1, 5}) {
+    EXPECT_EQ(t.Project(0.7, 0.2, hint).index, 1);
+    EXPECT_DOUBLE_EQ(t.Project(0.7, 0.2, hint).d, 0.2);
+  }
 }
 
 }  // namespace
