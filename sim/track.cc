@@ -93,17 +93,6 @@ Track Track::FromPoints(std::vector<TrackPoint> points, double spacing, StartSta
   return t;
 }
 
-TrackPoint Track::At(double s) const {
-  const int last = size() - 2;
-  const double u = std::clamp(s / spacing_, 0.0, static_cast<double>(last + 1));
-  const int i = std::min(static_cast<int>(u), last);
-  const double f = u - i;
-  const TrackPoint& a = points_[static_cast<std::size_t>(i)];
-  const TrackPoint& b = points_[static_cast<std::size_t>(i + 1)];
-  return {a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), a.theta + f * (b.theta - a.theta),
-          a.kappa + f * (b.kappa - a.kappa)};
-}
-
 Track::Foot Track::FootOn(int i, double x, double y) const {
   const TrackPoint& a = points_[static_cast<std::size_t>(i)];
   const TrackPoint& b = points_[static_cast<std::size_t>(i + 1)];

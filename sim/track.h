@@ -9,6 +9,7 @@
 // within the lane and local projection equals global projection.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -54,8 +55,18 @@ class Track {
   const std::vector<TrackPoint>& points() const { return points_; }
   StartState start() const { return start_; }
 
-  // Interpolated centerline point at arc length s (clamped to the track), O(1).
-  TrackPoint At(double s) const;
+  // Interpolated centerline point at arc length s (clamped to the track), O(1). Inline so
+  // the observation's eight lookahead points are computed as one vector loop.
+  TrackPoint At(double s) const {
+    const int last = size() - 2;
+    const double u = std::clamp(s / spacing_, 0.0, static_cast<double>(last + 1));
+    const int i = std::min(static_cast<int>(u), last);
+    const double f = u - i;
+    const TrackPoint& a = points_[static_cast<std::size_t>(i)];
+    const TrackPoint& b = points_[static_cast<std::size_t>(i + 1)];
+    return {a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), a.theta + f * (b.theta - a.theta),
+            a.kappa + f * (b.kappa - a.kappa)};
+  }
 
   // Foot point of (x, y), searching from `hint` (the previous segment index) along the
   // polyline: O(1) amortised for a car that moves a few samples per step.
