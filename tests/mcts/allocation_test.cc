@@ -16,6 +16,10 @@ namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace
 
+// AddressSanitizer brings its own operator new in every form; replacing some of them here
+// would pair its allocations with our free (alloc-dealloc-mismatch). The count is a
+// property of the Release code, so the sanitizer tree skips it.
+#ifndef __SANITIZE_ADDRESS__
 void* operator new(std::size_t size) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
@@ -23,11 +27,15 @@ void* operator new(std::size_t size) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 namespace ra::mcts {
 namespace {
 
 TEST(UctPlanner, DecisionsAfterTheFirstAllocateNothing) {
+#ifdef __SANITIZE_ADDRESS__
+  GTEST_SKIP() << "allocations are counted by replacing operator new, which AddressSanitizer owns";
+#endif
   auto compiled = reward::Compile("off_track ? -10 : (vx * cos(psi) - abs(d) + 0.1 * look2) * 0.1");
   ASSERT_TRUE(compiled) << compiled.error().message;
   const auto reward = std::make_shared<const reward::CompiledReward>(std::move(*compiled));
