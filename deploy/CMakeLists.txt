@@ -9,6 +9,10 @@ install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/docs/operati
               ${PROJECT_SOURCE_DIR}/docs/service.md ${PROJECT_SOURCE_DIR}/docs/scale-out.md
               ${PROJECT_SOURCE_DIR}/api_spec/openapi.yaml
         DESTINATION share/doc/rewardaudit)
+# The Slurm array-job script and its manual (docs/operations.md, "Slurm workers"): sbatch
+# reads the script, so it needs no execute bit.
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/slurm/rewardaudit-workers.sbatch ${CMAKE_CURRENT_SOURCE_DIR}/slurm/README.md
+        DESTINATION share/doc/rewardaudit/examples/slurm)
 
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME rewardaudit)

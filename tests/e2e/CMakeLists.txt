@@ -53,3 +53,13 @@ set_tests_properties(e2e_migrate_pg PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 F
 add_test(NAME e2e_store_upgrade
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/store_upgrade.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:rewardaudit>)
 set_tests_properties(e2e_store_upgrade PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED procs ENVIRONMENT ${RA_TEST_TAG})
+
+# Workers on Slurm (deploy/slurm/, docs/operations.md "Slurm workers"): a one-node Slurm
+# cluster started inside the test, the worker array drained by the time limit's early
+# SIGTERM and by scancel, a rank job over the array's workers equal to one process's.
+# The Slurm daemons' logs and spool live in slurm-test/ (tests/procs/leftover_processes.sh).
+add_test(NAME e2e_slurm_pg
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_pg.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:rewardaudit>
+          ${PROJECT_BINARY_DIR}/pg-test ${PROJECT_BINARY_DIR}/slurm-test)
+set_tests_properties(e2e_slurm_pg PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 FIXTURES_REQUIRED "pg;procs"
+  ENVIRONMENT ${RA_TEST_TAG})

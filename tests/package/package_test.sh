@@ -17,7 +17,8 @@ echo "built $(basename "$deb") ($(stat -c %s "$deb") bytes)"
 
 dpkg-deb -c "$deb" > "$work/contents.txt"
 for path in ./usr/bin/rewardaudit ./lib/systemd/system/rewardaudit.service ./etc/rewardaudit/serve.yaml \
-            ./usr/share/doc/rewardaudit/copyright ./usr/share/doc/rewardaudit/operations.md; do
+            ./usr/share/doc/rewardaudit/copyright ./usr/share/doc/rewardaudit/operations.md \
+            ./usr/share/doc/rewardaudit/examples/slurm/rewardaudit-workers.sbatch; do
   grep -q " $path\$" "$work/contents.txt" || fail "the package has no $path: $(cat "$work/contents.txt")"
 done
 grep -qE '^-rwxr-xr-x .* \./usr/bin/rewardaudit$' "$work/contents.txt" || fail "the binary is not mode 0755"

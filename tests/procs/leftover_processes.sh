@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # The CTest fixture `procs`' cleanup (tests/CMakeLists.txt): runs after every test that
 # starts processes, and fails when one of them survived its test — a server, a worker, a
-# PostgreSQL cluster (`postgres -D …/ra-pg.*/data`), a webhook receiver. Those tests run
-# with RA_TEST_TAG=<build dir> in their environment, which every process they start
-# inherits (PostgreSQL too: pg_ctl and runuser keep it), so only what this build dir's
-# tests started is looked at, not other checkouts' runs on the same machine. Whatever it
-# finds it reports, then stops (a cluster's data dir is deleted), so the next run starts
-# clean. Usage: leftover_processes.sh BUILD_DIR
+# PostgreSQL cluster (`postgres -D …/ra-pg.*/data`), a webhook receiver, a Slurm
+# cluster's daemons and jobs. Those tests run with RA_TEST_TAG=<build dir> in their
+# environment, which every process they start inherits (PostgreSQL too: pg_ctl and
+# runuser keep it), so only what this build dir's tests started is looked at, not other
+# checkouts' runs on the same machine. Whatever it finds it reports, then stops (a
+# cluster's data dir is deleted), so the next run starts clean. Usage: leftover_processes.sh BUILD_DIR
 set -uo pipefail
 tag="RA_TEST_TAG=${1:?build dir}"
 found=()
@@ -18,6 +18,13 @@ for f in $(grep -lzxF "$tag" /proc/[0-9]*/environ 2>/dev/null); do
   state=$(cut -d' ' -f3 "/proc/$pid/stat" 2>/dev/null) || continue
   [ "$state" != Z ] || continue
   found+=("$pid")
+done
+# Slurm's step daemon clears its environment, so it carries no tag: a slurmstepd holding
+# a file open under this build dir's slurm-test/ (where tests/e2e/slurm_pg.sh keeps its
+# cluster's logs and spool) belongs to these tests. (munged, slurmctld, slurmd and the
+# jobs' processes keep the tag.)
+for pid in $(pgrep -x slurmstepd); do
+  ls -l "/proc/$pid/fd" 2>/dev/null | grep -qF " $1/slurm-test/" && found+=("$pid")
 done
 [ ${#found[@]} -gt 0 ] || { echo "no process left by the tests of $1"; exit 0; }
 
