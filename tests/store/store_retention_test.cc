@@ -1,13 +1,16 @@
 // Retention (service/store/job_retention.h, retention_gc.h) on both backends: what a
 // delete takes with it, what it refuses, which jobs a GC pass picks and in what order,
-// and (SQLite) that the file gives the space back.
+// (SQLite) that the file gives the space back, and (PostgreSQL) that claims go on while a
+// pass holds a batch's locks.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
 #include <chrono>
+#include <future>
 #include <string>
 #include <vector>
 
+#include "service/store/postgres/db.h"
 #include "service/store/retention_gc.h"
 #include "tests/store/store_fixture.h"
 
@@ -226,6 +229,83 @@ TEST_P(StoreRetention, ASqliteStoreMadeWithoutAutoVacuumShrinksOnlyOnceRewritten
   ASSERT_TRUE(store_->ReclaimSpace(true));
   EXPECT_LT(store_->Stats()->disk_bytes, full - (3 << 20));
   EXPECT_EQ(store_->Stats()->free_bytes, 0);
+}
+
+// docs/operations.md, "PostgreSQL: batches that do not block claims". The test's own
+// transaction locks one job of the pass's second batch, so the pass stops inside that
+// batch — the first batch committed, half of the second deleted, its transaction open and
+// its locks held — for as long as the test wants; meanwhile a worker claims a queued job
+// and a task and renews a lease, each within a deadline. Then the lock goes and the pass
+// ends, having deleted every finished job and nothing else.
+TEST_P(StoreRetention, ClaimsAndLeasesGoOnWhileAGcBatchHoldsItsLocks) {
+  if (GetParam() != "postgresql") GTEST_SKIP() << "SQLite has one writer: a claim waits for the batch's transaction";
+  constexpr int kFinished = 250, kBatch = 100, kBlockedAt = kBatch + kBatch / 2;
+  std::vector<std::string> finished;
+  for (int i = 0; i < kFinished; ++i) finished.push_back(Finished(2048));
+  NewJob coordinated = Job(), queued = Job();
+  ASSERT_TRUE(store_->InsertJob(coordinated, 10));
+  ASSERT_TRUE(store_->ClaimNextJob(LeaseRequest{"coord", 30})->has_value());
+  ASSERT_TRUE(store_->AddTasks(coordinated.id, {{"k0", R"({"i":0})"}, {"k1", R"({"i":1})"}}));
+  ASSERT_TRUE(store_->InsertJob(queued, 10));
+
+  auto gc_store = Open(), worker = Open();
+  ASSERT_TRUE(gc_store && worker);
+  auto blocker = pg::Connection::Open(db_);
+  ASSERT_TRUE(blocker) << blocker.error().message;
+  auto observer = pg::Connection::Open(db_);
+  ASSERT_TRUE(observer) << observer.error().message;
+  const std::string blocker_pid = (*(*blocker)->Exec("SELECT pg_backend_pid()::TEXT")).Text(0, 0);
+  ASSERT_TRUE((*blocker)->Exec("BEGIN"));
+  ASSERT_TRUE((*blocker)->Exec("SELECT id FROM jobs WHERE id = $1 FOR UPDATE", {pg::Text(finished[kBlockedAt])}));
+
+  GcOptions options{.policy = {.max_age_days = 1, .max_store_mb = 0}, .batch = kBatch};
+  options.now = std::chrono::system_clock::now() + std::chrono::hours(49);
+  auto pass = std::async(std::launch::async, [&] { return RunGc(*gc_store, options); });
+  // Whatever fails below, the lock goes before `pass` is waited for (its destructor waits).
+  struct Release {
+    pg::Connection& c;
+    ~Release() { (void)c.Exec("ROLLBACK"); }
+  } release{**blocker};
+  // The pass waits on the test's lock: it is inside the second batch.
+  const auto waits_on_blocker = [&] {
+    auto q = (*observer)->Exec("SELECT COUNT(*) FROM pg_stat_activity WHERE datname = current_database()"
+                               " AND $1::INT = ANY(pg_blocking_pids(pid))",
+                               {pg::Text(blocker_pid)});
+    return q && q->Int(0, 0) == 1;
+  };
+  const bool blocked = testing::WaitUntil(waits_on_blocker, std::chrono::seconds(60));
+  // Seen from outside: the first batch is gone, the second's deletes are not committed.
+  const std::int64_t visible = blocked ? (*(*observer)->Exec("SELECT COUNT(*) FROM jobs")).Int(0, 0) : -1;
+
+  auto claims = std::async(std::launch::async, [&] {
+    auto job = worker->ClaimNextJob(LeaseRequest{"worker", 30});
+    auto task = worker->ClaimTask({"", "worker", 30, 3});
+    auto lease = worker->RenewLease(coordinated.id, "coord", 30);
+    return std::tuple{std::move(job), std::move(task), std::move(lease)};
+  });
+  const bool claimed_in_time = claims.wait_for(std::chrono::seconds(10)) == std::future_status::ready;
+  // Still mid-batch when the claims returned (checked before the lock goes).
+  const bool still_blocked = waits_on_blocker();
+  ASSERT_TRUE((*blocker)->Exec("ROLLBACK"));
+  ASSERT_TRUE(blocked) << "the GC pass never waited on the test's lock";
+  EXPECT_EQ(visible, kFinished + 2 - kBatch);
+  EXPECT_TRUE(claimed_in_time) << "a claim waited for the GC batch's transaction";
+  EXPECT_TRUE(still_blocked);
+  auto [job, task, lease] = claims.get();
+  ASSERT_TRUE(job && job->has_value()) << (job ? "no job" : job.error().message);
+  EXPECT_EQ((*job)->id, queued.id);
+  ASSERT_TRUE(task && task->has_value()) << (task ? "no task" : task.error().message);
+  EXPECT_EQ((*task)->job_id, coordinated.id);
+  ASSERT_TRUE(lease);
+  EXPECT_TRUE(lease->held);
+
+  auto report = pass.get();
+  ASSERT_TRUE(report) << report.error().message;
+  EXPECT_EQ(Ids(report->deleted), finished);
+  EXPECT_TRUE(store_->GetJob(coordinated.id));
+  EXPECT_TRUE(store_->GetJob(queued.id));
+  EXPECT_EQ(store_->CountTasks(coordinated.id)->total, 2);
+  EXPECT_EQ(Rows(*store_->Stats(), "jobs"), 2);
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, StoreRetention, ::testing::Values("sqlite", "postgresql"),
