@@ -3,7 +3,7 @@
 # cluster from Debian's slurm-wlm and munge started inside the test (slurm_cluster.sh),
 # the shared PostgreSQL test cluster (CTest fixture pg), a server that only serves.
 #  1. The time limit: one array task of deploy/slurm/rewardaudit-workers.sbatch with a
-#     2-minute limit and --signal=B:TERM@30 claims a `fault` job in mode gate (it runs
+#     3-minute limit and --signal=B:TERM@90 claims a `fault` job in mode gate (it runs
 #     until the test creates its gate file, docs/service.md "Testing"). Slurm's early
 #     SIGTERM starts the drain while the job provably runs; the job finishes, the worker
 #     exits 0 and Slurm records the task COMPLETED, not TIMEOUT.
@@ -13,6 +13,8 @@
 #     `serve --db x.db --task-size 0` gives (SQLite, the job whole in one process).
 #  3. `scancel` of the array: both workers drain (their log says so), leave /v1/workers and
 #     stop; the array leaves the queue.
+#  4. `scancel --batch --signal=TERM` of one more array task: its worker drains and the
+#     task ends COMPLETED.
 # Every wait observes an event, with a deadline. Exit 77 (skipped) without slurm-wlm and
 # munge, or without root, or without the PostgreSQL cluster.
 set -euo pipefail
@@ -20,6 +22,11 @@ src=${1:?source dir}
 ra=${2:?rewardaudit binary}
 state=${3:?pg fixture state dir}
 logs=${4:?dir for the Slurm daemons logs}
+# The jobs run in another directory: absolute paths only.
+ra=$(realpath "$ra")
+src=$(realpath "$src")
+mkdir -p "$logs"
+logs=$(realpath "$logs")
 . "$src/tests/e2e/pg_e2e.sh"
 . "$src/tests/e2e/slurm_cluster.sh"
 e2e_init slurm
@@ -44,7 +51,6 @@ start_server "$work/x.db" sqlite --task-size 0
 SQ=$api
 SJOB=$(submit_rank "$SQ")
 
-mkdir -p "$logs"
 slurm_start "$logs"
 echo "slurm: $(sinfo -h -N -o '%N %c CPUs %T')"
 start_server "$URL" server --workers 0 --fault-injection
@@ -58,7 +64,7 @@ export RA_BIN=$ra RA_HEARTBEAT=0.25 RA_LEASE=5
 GATE=$work/gate
 FJOB=$(curl -sS --fail-with-body "$API/v1/jobs" -H 'Content-Type: application/json' \
   -d "{\"kind\": \"fault\", \"mode\": \"gate\", \"path\": \"$GATE\", \"ms\": 0}" | json 'd["id"]')
-LIMITED=$(RA_EXIT_WHEN_IDLE=0 slurm_sbatch --array=0 --cpus-per-task=1 --time=2 --signal=B:TERM@30 \
+LIMITED=$(RA_EXIT_WHEN_IDLE=0 slurm_sbatch --array=0 --cpus-per-task=1 --time=3 --signal=B:TERM@90 \
   --chdir="$work" --output="$work/limited-%a.log" "$script" "$URL" -- --fault-injection)
 echo "time-limited array $LIMITED"
 wait_until 120 "the time-limited worker did not run the gated job" expect_eq running field "$FJOB" state
@@ -72,6 +78,17 @@ wait_until 60 "the drained worker's Slurm task did not end" expect_eq COMPLETED 
 grep -q "event=worker_stop" "$work/limited-0.log" || fail "the worker did not stop cleanly"
 ! grep -q "event=worker_requeueing" "$work/limited-0.log" || fail "the time limit's own SIGTERM came first"
 [ "$(workers 'd["count"]')" = 0 ] || fail "the drained worker is still listed"
+# When the early SIGTERM came (Slurm checks time limits periodically: up to a minute early).
+python3 - "$work/limited-0.log" <<'PY'
+import datetime, re, sys
+ts = {}
+for line in open(sys.argv[1]):
+    m = re.search(r"ts=(\S+) .*event=(worker_start|worker_draining|worker_stop)", line)
+    if m: ts.setdefault(m.group(2), datetime.datetime.fromisoformat(m.group(1).replace("Z", "+00:00")))
+start = ts["worker_start"]
+print("time limit: SIGTERM %.0f s after the start (limit 180 s), worker stopped at %.0f s" % (
+    (ts["worker_draining"] - start).total_seconds(), (ts["worker_stop"] - start).total_seconds()))
+PY
 echo "time limit: SIGTERM ahead of it drained the worker, its job finished, the task COMPLETED"
 
 # 2. The array's workers share a rank job.
@@ -108,4 +125,15 @@ for a in 0 1; do
   ! grep -q "event=worker_requeueing" "$work/array-$a.log" || fail "array task $a got SIGTERM twice"
 done
 echo "scancel: both workers drained and exited"
+
+# 4. `scancel --batch --signal=TERM`: the worker (the batch shell) alone gets one SIGTERM,
+# drains, and the task ends COMPLETED on its own.
+ONE=$(RA_EXIT_WHEN_IDLE=0 slurm_sbatch --array=0 --cpus-per-task=1 --chdir="$work" \
+  --output="$work/one-%a.log" "$script" "$URL")
+wait_until 120 "the single worker is not listed" expect_eq "slurm-$ONE-0" workers '" ".join(w["id"] for w in d["workers"])'
+scancel --batch --signal=TERM "$ONE"
+wait_until 60 "the signalled task did not end COMPLETED" expect_eq COMPLETED slurm_state "$ONE"
+grep -q "event=worker_draining" "$work/one-0.log" || fail "the signalled worker did not drain"
+[ "$(workers 'd["count"]')" = 0 ] || fail "the drained worker is still listed"
+echo "scancel --batch --signal=TERM: the worker drained, the task COMPLETED"
 echo "PASS"
