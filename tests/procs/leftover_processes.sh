@@ -19,11 +19,12 @@ for f in $(grep -lzxF "$tag" /proc/[0-9]*/environ 2>/dev/null); do
   [ "$state" != Z ] || continue
   found+=("$pid")
 done
-# Slurm's step daemon clears its environment, so it carries no tag: a slurmstepd holding
-# a file open under this build dir's slurm-test/ (where tests/e2e/slurm_pg.sh keeps its
-# cluster's logs and spool) belongs to these tests. (munged, slurmctld, slurmd and the
-# jobs' processes keep the tag.)
-for pid in $(pgrep -x slurmstepd); do
+# Slurm's step daemon (and slurmctld's script helper) rewrite their environment, so they
+# carry no tag: a Slurm daemon holding a file open under this build dir's slurm-test/
+# (where tests/e2e/slurm_pg.sh keeps its cluster's logs and spool) belongs to these tests.
+# (munged, slurmctld, slurmd and the jobs' processes keep the tag.)
+for pid in $(pgrep '^slurm'); do
+  [[ " ${found[*]} " != *" $pid "* ]] || continue
   ls -l "/proc/$pid/fd" 2>/dev/null | grep -qF " $1/slurm-test/" && found+=("$pid")
 done
 [ ${#found[@]} -gt 0 ] || { echo "no process left by the tests of $1"; exit 0; }
