@@ -395,10 +395,11 @@ components:
         rollout: {type: string, enum: [random, hold, pure_pursuit, greedy], default: random, description: "The policy that plays out a leaf (random is the paper's)."}
         budget: {type: string, enum: [iterations, sim_steps], default: iterations, description: "What bounds a decision's search."}
         sim_steps: {type: integer, minimum: 1, maximum: 10000000, default: 6000, description: "Simulator steps per decision when budget is sim_steps (checked only then)."}
-        decision_budget: {type: string, enum: [fixed, adaptive], default: fixed, description: "fixed: every decision spends K iterations (the paper's); adaptive: a decision stops once its action is clear (docs/mcts.md)."}
-        min_iterations: {type: integer, minimum: 1, maximum: 100000, default: 50, description: "Adaptive budget: no decision stops before this many iterations (checked only then)."}
+        decision_budget: {type: string, enum: [fixed, adaptive], default: adaptive, description: "adaptive (the default): a decision stops once its action is clear (docs/mcts.md); fixed: every decision spends K iterations (the paper's). A sim_steps budget without a decision_budget is fixed."}
+        min_iterations: {type: integer, minimum: 1, maximum: 100000, default: 20, description: "Adaptive budget: no decision stops before this many iterations (checked only then)."}
         stop_confidence: {type: number, exclusiveMinimum: 0.5, exclusiveMaximum: 1, default: 0.95, description: "Adaptive budget: confidence at which the played action's mean must exceed every rival's."}
         stable_iterations: {type: integer, minimum: 1, maximum: 100000, default: 20, description: "Adaptive budget: a decision also stops once its most visited action, with twice any rival's visits, has not changed for this many iterations."}
+        indifference: {type: number, minimum: 0, maximum: 0.5, default: 0.05, description: "Adaptive budget: a decision also stops once no rival's mean exceeds the played action's by this share of the tree's value range (at stop_confidence; 0 turns the rule off)."}
     DqnConfig:
       type: object
       additionalProperties: false

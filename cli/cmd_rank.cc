@@ -289,6 +289,8 @@ int RunRank(RankArgs& args) {
   if (args.budget_steps) {
     args.config.mcts.budget = mcts::BudgetKind::kSimSteps;
     args.config.mcts.sim_steps = *args.budget_steps;
+    // A steps budget has no K to stop before (as in a job's JSON: mcts/mcts_config.cc).
+    if (!args.decision_budget && !args.fixed_budget) args.config.mcts.decision_budget = mcts::DecisionBudget::kFixed;
   }
   if (auto v = args.config.Validate(); !v) {
     std::fprintf(stderr, "error: %s\n", v.error().message.c_str());
@@ -393,14 +395,16 @@ CommandRegistrar rank_command("rank", [](CLI::App& app, CliContext& ctx) {
   sub->add_option("--iterations", a->config.mcts.iterations, "MCTS iterations per decision K");
   sub->add_option("--budget-steps", a->budget_steps, "Per-decision budget in simulator steps instead");
   sub->add_option("--decision-budget", a->decision_budget,
-                  "fixed: K iterations every decision; adaptive: stop a decision once its action is clear");
+                  "adaptive (default): stop a decision once its action is clear; fixed: K iterations every decision (the paper's)");
   sub->add_flag("--fixed-budget", a->fixed_budget, "The paper's fixed K per decision (= --decision-budget fixed)");
   sub->add_option("--min-iterations", a->config.mcts.min_iterations,
                   "Adaptive budget: no decision stops before this many iterations");
   sub->add_option("--stable-iterations", a->config.mcts.stable_iterations,
                   "Adaptive budget: stop once the most visited action has not changed for this many iterations");
   sub->add_option("--stop-confidence", a->config.mcts.stop_confidence,
-                  "Adaptive budget: confidence of the separation test (0.5-1)");
+                  "Adaptive budget: confidence of the separation and indifference tests (0.5-1)");
+  sub->add_option("--indifference", a->config.mcts.indifference,
+                  "Adaptive budget: stop once no rival leads by this share of the tree's value range (0 = off)");
   sub->add_option("--depth", a->config.mcts.depth, "Planning horizon H: tree depth + rollout, steps");
   sub->add_flag("--reuse", a->config.mcts.reuse, "Keep the played subtree for the next decision");
   sub->add_option("--rollout", a->rollout, "Rollout policy: random (default), hold, pure_pursuit, greedy");

@@ -127,6 +127,7 @@ Result<GateConfig> GateConfigFromJson(const nlohmann::json& j) {
   mcts::RankConfig base;
   base.tracks = kDefaultGateTracks;
   base.references = false;
+  base.mcts.decision_budget = mcts::DecisionBudget::kFixed;  // RunGate plans with the fixed K
   RA_ASSIGN_OR_RETURN(auto rc, mcts::RankConfigFromJson(rank, base));
   if (rc.tracks < 2) return FieldError("tracks.count", "a gate needs at least 2 tracks for its paired test");
   RA_ASSIGN_OR_RETURN(auto r, RulesFromJson(rules));
@@ -149,6 +150,8 @@ Result<GateReport> RunGate(const GateSide& candidate, const GateSide& baseline, 
   rc.references = false;  // only the pair matters
   rc.adaptive = false;    // every rule reads every seed
   rc.adaptive_verify = false;
+  // The paper's fixed K per decision: a verdict compares against numbers measured that way.
+  rc.mcts.decision_budget = mcts::DecisionBudget::kFixed;
   Measurements statics;
   AnalyseStatically(candidate, baseline, config, statics);
   if (config.rules.equivalent_passes && statics.equivalent) {

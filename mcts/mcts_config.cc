@@ -52,10 +52,13 @@ const Table<MctsConfig>& MctsConfigFields() {
                "adaptive budget: confidence at which the played action's mean must exceed every rival's"),
         Integer("stable_iterations", &C::stable_iterations, "", In(1, kMaxIterations),
                 "adaptive budget: a decision also stops once its most visited action, with twice any rival's visits, has not changed for this many iterations"),
+        Number("indifference", &C::indifference, "", In(0, 0.5),
+               "adaptive budget: a decision also stops once no rival's mean exceeds the played action's by this share of the tree's value range (at stop_confidence; 0 turns the rule off)"),
     };
     for (Field<C>& f : t) {
       if (f.name == "sim_steps") f.checked_if = [](const C& c) { return c.budget == BudgetKind::kSimSteps; };
-      if (f.name == "min_iterations" || f.name == "stop_confidence" || f.name == "stable_iterations") {
+      if (f.name == "min_iterations" || f.name == "stop_confidence" || f.name == "stable_iterations" ||
+          f.name == "indifference") {
         f.checked_if = [](const C& c) { return c.decision_budget == DecisionBudget::kAdaptive; };
       }
     }
@@ -85,6 +88,11 @@ nlohmann::json ToJson(const MctsConfig& c) { return config::ToJson(MctsConfigFie
 
 Result<MctsConfig> MctsConfigFromJson(const nlohmann::json& j, const MctsConfig& base) {
   RA_ASSIGN_OR_RETURN(MctsConfig c, config::FromJson(MctsConfigFields(), j, "mcts", base));
+  // A sim_steps budget has no K to stop before: asking for it without naming a decision
+  // budget means the fixed one (naming `adaptive` with it stays an error).
+  if (j.is_object() && j.contains("budget") && !j.contains("decision_budget") && c.budget == BudgetKind::kSimSteps) {
+    c.decision_budget = DecisionBudget::kFixed;
+  }
   RA_TRY(c.Validate());
   return c;
 }

@@ -55,17 +55,20 @@ struct MctsConfig {
   std::int64_t sim_steps = 6000; // simulator steps per decision when budget = sim_steps
   bool reuse = false;            // keep the played child's subtree for the next decision
   RolloutPolicy rollout = RolloutPolicy::kRandom;
-  // Per-decision budget (iterations budget only): `adaptive` ends a decision's search
-  // before K once the played action is clear — never before `min_iterations`; then when
-  // no rival can overtake it in the iterations left, when it has been the same at two
-  // checks in a row and its mean return exceeds every rival's at `stop_confidence`, or
-  // when it has been the most visited, with twice any rival's visits, for the last
-  // `stable_iterations` iterations. The defaults are the setting whose ladder agreed with
-  // the fixed budget (docs/mcts.md, "Per-decision budgets").
-  DecisionBudget decision_budget = DecisionBudget::kFixed;
-  int min_iterations = 50;        // no adaptive stop before this many iterations
-  double stop_confidence = 0.95;  // confidence of the separation test
+  // Per-decision budget (iterations budget only): `adaptive` (the default; `fixed` is the
+  // paper's setting) ends a decision's search before K once the played action is clear —
+  // never before `min_iterations`; then when no rival can overtake it in the iterations
+  // left, when it has been the most visited, with twice any rival's visits, for the last
+  // `stable_iterations` iterations, or when it has been the same at two checks in a row
+  // and, at `stop_confidence`, its mean return exceeds every rival's (separated) or no
+  // rival's exceeds it by `indifference` of the tree's value range (the choice no longer
+  // matters). The defaults are the setting whose ladders agreed with the fixed budget
+  // (docs/mcts.md, "Per-decision budgets").
+  DecisionBudget decision_budget = DecisionBudget::kAdaptive;
+  int min_iterations = 20;        // no adaptive stop before this many iterations
+  double stop_confidence = 0.95;  // confidence of the separation and indifference tests
   int stable_iterations = 20;     // a choice unchanged this long is stable
+  double indifference = 0.05;     // share of the tree's value range a rival may lead by (0: off)
 
   Status Validate() const;
 };

@@ -60,6 +60,9 @@ class SearchTree {
   bool Advance(int action);
 
   int AddChild(int parent, int action, const sim::EnvState& state, double reward, bool terminal);
+  // Room for `nodes` nodes, kept across Reset: searches that stop at different sizes then
+  // reuse one allocation.
+  void Reserve(int nodes) { nodes_.reserve(static_cast<std::size_t>(nodes)); }
 
   // Adds `leaf_value` (the leaf's return: its reward + γ × what follows it, just its
   // reward when it is terminal) to the leaf and walks up: each parent receives its own

@@ -23,22 +23,6 @@ bool SameState(const sim::EnvState& a, const sim::EnvState& b) {
   return a.t == b.t && a.x == b.x && a.y == b.y && a.theta == b.theta && a.delta == b.delta;
 }
 
-// TUpperQuantile bisects for its normal quantile (80 erfc calls, microseconds): the stop
-// rule asks for it at every check, which cost more CPU than the iterations it saved
-// (measured, issue 24). Cached per thread by degrees of freedom for the one alpha in use.
-double CachedTUpperQuantile(double alpha, int df) {
-  thread_local double cached_alpha = -1;
-  thread_local std::vector<double> by_df;
-  if (alpha != cached_alpha) {
-    cached_alpha = alpha;
-    by_df.clear();
-  }
-  const auto i = static_cast<std::size_t>(df);
-  if (i >= by_df.size()) by_df.resize(i + 1, std::numeric_limits<double>::quiet_NaN());
-  if (std::isnan(by_df[i])) by_df[i] = TUpperQuantile(alpha, df);
-  return by_df[i];
-}
-
 }  // namespace
 
 UctPlanner::UctPlanner(const MctsConfig& config, StateMode mode)
@@ -55,6 +39,10 @@ UctPlanner::UctPlanner(const MctsConfig& config, StateMode mode)
   const std::int64_t per_decision =
       config_.budget == BudgetKind::kIterations ? config_.iterations : config_.sim_steps;
   const auto size = static_cast<std::size_t>(std::min<std::int64_t>(per_decision, kMaxIterations) + 1);
+  // A fresh tree holds at most K + 1 nodes; sized once, because adaptive decisions stop at
+  // different sizes and a growing tree would allocate in later decisions.
+  if (config_.budget == BudgetKind::kIterations) tree_.Reserve(static_cast<int>(size));
+  if (adaptive_) t_quantile_.assign(size, std::numeric_limits<double>::quiet_NaN());
   sqrt_2_log_.resize(size);
   inv_sqrt_.resize(size);
   for (std::size_t n = 1; n < size; ++n) {
@@ -135,6 +123,15 @@ UctPlanner::RootValue UctPlanner::RootValueOf(int action) const {
   return {r.n, r.mean, se};
 }
 
+double UctPlanner::TQuantile(double alpha, int df) {
+  // TUpperQuantile bisects for its normal quantile (80 erfc calls, microseconds): the stop
+  // rule asks at every check, which cost more CPU than the iterations it saved (measured,
+  // issue 24). One alpha per planner; df < K + 1, the table's size, so nothing allocates.
+  double& q = t_quantile_[static_cast<std::size_t>(df)];
+  if (std::isnan(q)) q = TUpperQuantile(alpha, df);
+  return q;
+}
+
 bool UctPlanner::AnswerIsClear(std::int64_t done, std::int64_t budget) {
   const Node& root = tree_.root();
   const int best = BestAction();
@@ -154,29 +151,34 @@ bool UctPlanner::AnswerIsClear(std::int64_t done, std::int64_t budget) {
       tree_.node(best_child).visits >= kStableLead * rival_visits) {
     return true;
   }
-  // 3. The same action at two checks in a row, and its mean return above every rival's
-  //    at the stated confidence (one-sided Welch test per rival, Bonferroni over the two,
-  //    Student-t with the smaller sample's degrees of freedom).
+  // The same action at two checks in a row, then per rival a one-sided Welch bound at the
+  // stated confidence (Bonferroni over the two rivals, Student-t with the smaller
+  // sample's degrees of freedom) on the difference of mean returns:
+  // 3. separated: the played action's mean exceeds every rival's;
+  // 4. indifferent: no rival's mean exceeds it by `indifference` of the tree's value
+  //    range. Where the actions' values are flat (most decisions at 10 m/s) rule 3 never
+  //    fires and K was spent on a choice that hardly matters (docs/mcts.md).
   const bool stable = best == last_clear_best_;
   last_clear_best_ = best;
   if (!stable) return false;
   const RootStats& b = root_stats_[static_cast<std::size_t>(best)];
   if (b.n < 2) return false;
   const double alpha = (1.0 - config_.stop_confidence) / (sim::kNumActions - 1);
+  const double tolerance = config_.indifference * (range_.empty ? 0.0 : range_.max - range_.min);
+  bool separated = true;
+  bool indifferent = config_.indifference > 0;
   for (int a = 0; a < sim::kNumActions; ++a) {
     if (a == best) continue;
     const RootStats& r = root_stats_[static_cast<std::size_t>(a)];
     if (r.n < 2) return false;
     const double se2 = b.m2 / static_cast<double>((b.n - 1) * b.n) + r.m2 / static_cast<double>((r.n - 1) * r.n);
     const double diff = b.mean - r.mean;
-    if (se2 <= 0) {
-      if (!(diff > 0)) return false;
-      continue;
-    }
     const int df = static_cast<int>(std::min(b.n, r.n) - 1);
-    if (!(diff > CachedTUpperQuantile(alpha, df) * std::sqrt(se2))) return false;
+    const double bound = se2 <= 0 ? 0.0 : TQuantile(alpha, df) * std::sqrt(se2);
+    if (!(diff > bound)) separated = false;
+    if (!(bound - diff <= tolerance)) indifferent = false;  // <=: a flat tree (range 0) is indifferent
   }
-  return true;
+  return separated || indifferent;
 }
 
 int UctPlanner::BestAction() const {

@@ -111,6 +111,8 @@ class UctPlanner {
   // The adaptive per-decision budget: whether the search may end after `done` of
   // `budget` iterations (docs/mcts.md, "Per-decision budgets").
   bool AnswerIsClear(std::int64_t done, std::int64_t budget);
+  // Student-t upper quantile at the stop rule's alpha, by degrees of freedom (cached).
+  double TQuantile(double alpha, int df);
   // Adds a backed-up value to the per-decision statistics of root child `action` (the
   // adaptive stop rule and RootValueOf read them).
   void RecordRootValue(int action, double value);
@@ -132,6 +134,7 @@ class UctPlanner {
   int decision_step_ = 0;
   std::vector<double> sqrt_2_log_;  // sqrt(2 ln n) by visit count n
   std::vector<double> inv_sqrt_;    // 1/sqrt(n)
+  std::vector<double> t_quantile_;  // the stop rule's Student-t quantile by df (NaN: not yet)
   std::vector<int> rollout_actions_;  // the last rollout's actions (failure replay)
   // One iteration's transitions (expansion, then rollout) and their rewards, evaluated
   // together by RewardFn::EvaluateBatch; sized once, so iterations allocate nothing.

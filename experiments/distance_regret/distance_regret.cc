@@ -114,6 +114,7 @@ Result<DistanceRegretStudy> RunDistanceRegret(const DistanceRegretArgs& args,
   env.max_steps = args.max_steps;
   mcts::MctsConfig config;
   config.iterations = args.iterations;
+  config.decision_budget = mcts::DecisionBudget::kFixed;  // as its committed results (docs/mcts.md)
   config.depth = args.depth;
   config.gamma = args.gamma;
 

@@ -275,6 +275,9 @@ mcts::RankConfig StudyRankConfig(const LadderStudyArgs& a, mcts::RolloutPolicy r
   rc.tracks = a.tracks;
   rc.threads = a.threads;
   rc.mcts.iterations = a.iterations;
+  // The study's committed results were planned with K every decision, and its budget
+  // ladder asks what K buys: the fixed budget, not the default (docs/mcts.md).
+  rc.mcts.decision_budget = mcts::DecisionBudget::kFixed;
   rc.mcts.rollout = rollout;
   rc.references = false;
   mcts::LadderConfig ladder = budget_ladder ? a.budget_ladder : a.speed_ladder;

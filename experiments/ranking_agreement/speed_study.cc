@@ -66,6 +66,7 @@ Status RankMcts(const SpeedStudyArgs& a, const std::vector<StudyReward>& rewards
   rc.tracks = a.tracks;
   rc.threads = a.threads;
   rc.mcts.iterations = a.iterations;
+  rc.mcts.decision_budget = mcts::DecisionBudget::kFixed;  // as its committed results (docs/mcts.md)
   std::vector<mcts::Candidate> candidates;
   for (const StudyReward& s : rewards) candidates.push_back({s.name, s.reward});
   Result<mcts::RankReport> report = MakeError(ErrorKind::kInternal, "not_run", "not run");

@@ -42,7 +42,9 @@ std::string Join(const std::vector<int>& v, const char* sep) {
 // Pairs of rewards τ counts over: n (n − 1) / 2.
 std::size_t Pairs(std::size_t n) { return n * (n - 1) / 2; }
 
-mcts::MctsConfig StudyMcts(const SpeedStudy& s) { return mcts::MctsConfig{.iterations = s.args.iterations}; }
+mcts::MctsConfig StudyMcts(const SpeedStudy& s) {
+  return mcts::MctsConfig{.iterations = s.args.iterations, .decision_budget = mcts::DecisionBudget::kFixed};
+}
 
 nlohmann::json LevelJson(const SpeedStudy& s, const SpeedLevel& level) {
   const std::vector<std::string>& names = s.names;

@@ -76,6 +76,7 @@ TEST(UctPlanner, WithoutReuseEveryDecisionSearchesAFreshTreeWithinTheHorizon) {
   MctsConfig config;
   config.iterations = 120;
   config.depth = 6;
+  config.decision_budget = DecisionBudget::kFixed;  // every search spends K
   UctPlanner planner(config);
   planner.BeginEpisode(env, 7);
   for (int i = 0; i < 5; ++i) {
@@ -339,6 +340,7 @@ TEST(MctsConfig, RoundTripsAndRejectsBadValues) {
   c.iterations = 77;
   c.normalize = true;
   c.budget = BudgetKind::kSimSteps;
+  c.decision_budget = DecisionBudget::kFixed;  // adaptive needs an iterations budget
   auto back = MctsConfigFromJson(ToJson(c));
   ASSERT_TRUE(back);
   EXPECT_EQ(ToJson(*back), ToJson(c));
@@ -378,6 +380,7 @@ TEST(UctPlanner, AdaptiveBudgetStopsDecisionsEarlyWithinItsBounds) {
   env_config.max_steps = 60;
   auto reward = Reward("off_track ? -10 : (vx * cos(psi) - abs(d)) * 0.1");
   MctsConfig fixed;
+  fixed.decision_budget = DecisionBudget::kFixed;
   MctsConfig adaptive = fixed;
   adaptive.decision_budget = DecisionBudget::kAdaptive;
   MctsConfig adaptive_at_k = adaptive;
@@ -404,6 +407,28 @@ TEST(UctPlanner, AdaptiveBudgetStopsDecisionsEarlyWithinItsBounds) {
   EXPECT_EQ(dk, df);
 }
 
+// Rule 4: where every action earns the same, the choice does not matter and a decision
+// stops at its first two checks from min_iterations; without the rule (indifference 0)
+// nothing else is clear on such a tree and the search runs on.
+TEST(UctPlanner, AdaptiveBudgetStopsWhereTheChoiceDoesNotMatter) {
+  sim::EnvConfig env_config;
+  MctsConfig config;
+  config.decision_budget = DecisionBudget::kAdaptive;
+  config.depth = 3;  // nothing leaves the lane within 3 steps: every action's return is 1 + γ + γ²
+  config.rollout = RolloutPolicy::kHold;
+  auto iterations = [&](double indifference) {
+    MctsConfig c = config;
+    c.indifference = indifference;
+    sim::LaneEnv env = sim::LaneEnv::ForSeed(1, env_config, Reward("1"));
+    UctPlanner planner(c);
+    planner.BeginEpisode(env, 1);
+    planner.Search(env);
+    return planner.iterations();
+  };
+  EXPECT_EQ(iterations(0.05), config.min_iterations + 10);  // checks at min and min + 10
+  EXPECT_GT(iterations(0.0), 100);
+}
+
 TEST(MctsConfig, DecisionBudgetFieldsRoundTripAndAreChecked) {
   auto c = MctsConfigFromJson(
       {{"decision_budget", "adaptive"}, {"min_iterations", 30}, {"stop_confidence", 0.99}, {"stable_iterations", 40}});
@@ -414,7 +439,7 @@ TEST(MctsConfig, DecisionBudgetFieldsRoundTripAndAreChecked) {
   const nlohmann::json j = ToJson(*c);
   EXPECT_EQ(j["decision_budget"], "adaptive");
   EXPECT_EQ(j["stop_confidence"], 0.99);
-  EXPECT_EQ(MctsConfig{}.decision_budget, DecisionBudget::kFixed);
+  EXPECT_EQ(MctsConfig{}.decision_budget, DecisionBudget::kAdaptive);  // the default (docs/mcts.md)
   auto bad = MctsConfigFromJson({{"decision_budget", "adaptive"}, {"stop_confidence", 1.0}});
   ASSERT_FALSE(bad);
   EXPECT_NE(bad.error().field.find("stop_confidence"), std::string::npos);
@@ -422,6 +447,11 @@ TEST(MctsConfig, DecisionBudgetFieldsRoundTripAndAreChecked) {
   ASSERT_FALSE(steps);
   EXPECT_EQ(steps.error().field, "mcts.decision_budget");
   EXPECT_FALSE(MctsConfigFromJson({{"decision_budget", "sometimes"}}));
+  auto steps_only = MctsConfigFromJson({{"budget", "sim_steps"}});  // no K to stop before: fixed
+  ASSERT_TRUE(steps_only) << steps_only.error().message;
+  EXPECT_EQ(steps_only->decision_budget, DecisionBudget::kFixed);
+  EXPECT_FALSE(MctsConfigFromJson({{"indifference", 0.6}}));
+  EXPECT_FALSE(MctsConfigFromJson({{"indifference", -0.1}}));
 }
 
 }  // namespace
