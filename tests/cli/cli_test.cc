@@ -225,6 +225,11 @@ TEST(Cli, RankEndsOnATerminalHeavySimStepBudget) {
   const Output o = RunCli("rank " + Specs() + "paper_r3.rwd --tracks 1 --max-steps 5 --budget-steps 100 --json");
   ASSERT_EQ(o.exit_code, 0);
   EXPECT_EQ(nlohmann::json::parse(o.out)["ranking"][0]["mean_steps"], 5.0);
+  // A steps budget has no K to stop before: it plans with the fixed decision budget unless
+  // adaptive is named, which is refused (docs/mcts.md, "Per-decision budgets").
+  EXPECT_EQ(nlohmann::json::parse(o.out)["planning"]["decision_budget"], "fixed");
+  EXPECT_EQ(RunCli("rank " + Specs() + "paper_r3.rwd --budget-steps 100 --decision-budget adaptive").exit_code, 2);
+  EXPECT_EQ(RunCli("rank " + Specs() + "paper_r3.rwd --indifference 0.7").exit_code, 2);
 }
 
 // A cut-down ranking-agreement run: both DQN variants, two speeds, the documented files and
