@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cli/cli_io.h"
+#include "cli/experiment_predictive.h"
 #include "cli/command_registry.h"
 #include "cli/progress_bar.h"
 #include "cli/spec_files.h"
@@ -273,6 +274,7 @@ CommandRegistrar experiment_command("experiment", [](CLI::App& app, CliContext& 
     }
     ctx.exit_code = RunDistanceRegret(*dr);
   });
+  AddPredictiveValidity(*sub, ctx);
   auto results = std::make_shared<std::string>();
   CLI::App* plot = sub->add_subcommand(
       "plot", "Draw the ladder study's SVGs next to an existing results.json (no rerun)");

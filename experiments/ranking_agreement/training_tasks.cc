@@ -13,12 +13,31 @@ namespace ra::experiments {
 
 Result<TrainedAgent> RunTrainingUnit(const StudyReward& reward, const TrainingUnit& unit, const RunControl& control) {
   TrainedAgent out;
+  const sim::EvaluationPlan plan{unit.config.env, unit.eval_seed0, unit.eval_tracks, 1};
   double cpu0 = ThreadCpuSeconds();
-  RA_ASSIGN_OR_RETURN(dqn::TrainResult trained, dqn::Train(reward.reward, unit.config, control));
+  dqn::CurveEvaluation probe;
+  RunControl train_control = control;
+  if (unit.probe_at > 0) {
+    probe = {{unit.probe_at}, plan, reward.name};
+    // The trainer reports progress right after the step's evaluation, on this thread: the
+    // first report at or past the probe's step is the probe's own cost.
+    const double probe_fraction = static_cast<double>(unit.probe_at) / static_cast<double>(unit.config.steps);
+    train_control.on_progress = [&out, &control, cpu0, probe_fraction](double f) {
+      if (f >= probe_fraction && out.probe_cpu_s == 0) out.probe_cpu_s = ThreadCpuSeconds() - cpu0;
+      control.Progress(f);
+    };
+  }
+  RA_ASSIGN_OR_RETURN(dqn::TrainResult trained, dqn::Train(reward.reward, unit.config, train_control, probe));
   out.train_cpu_s = ThreadCpuSeconds() - cpu0;
   out.env_steps = trained.env_steps;
+  if (unit.probe_at > 0) {
+    if (trained.curve.evaluations.size() != 1) {
+      return MakeError(ErrorKind::kInternal, "no_probe", "the training probe was not evaluated");
+    }
+    out.probe_steps = std::move(trained.curve.evaluations.front().stats.steps);
+    out.probe_abs_d = std::move(trained.curve.evaluations.front().stats.abs_d);
+  }
   cpu0 = ThreadCpuSeconds();
-  const sim::EvaluationPlan plan{unit.config.env, unit.eval_seed0, unit.eval_tracks, 1};
   auto net = std::make_shared<const dqn::Mlp>(std::move(trained.network));
   RA_ASSIGN_OR_RETURN(sim::PolicyStats stats, dqn::Evaluate(net, reward.name, reward.reward, plan, control));
   out.eval_cpu_s = ThreadCpuSeconds() - cpu0;
@@ -51,9 +70,11 @@ Result<std::vector<TrainedAgent>> RunTrainingUnitsHere(const std::vector<StudyRe
 }
 
 nlohmann::json ToJson(const TrainingUnit& unit, const std::string& reward_name) {
-  return {{"reward", reward_name},
-          {"dqn", dqn::ToJson(unit.config)},
-          {"eval_tracks", {{"seed", unit.eval_seed0}, {"count", unit.eval_tracks}}}};
+  nlohmann::json j = {{"reward", reward_name},
+                      {"dqn", dqn::ToJson(unit.config)},
+                      {"eval_tracks", {{"seed", unit.eval_seed0}, {"count", unit.eval_tracks}}}};
+  if (unit.probe_at > 0) j["probe_at"] = unit.probe_at;
+  return j;
 }
 
 Result<NamedTrainingUnit> TrainingUnitFromJson(const nlohmann::json& j) {
@@ -71,6 +92,13 @@ Result<NamedTrainingUnit> TrainingUnitFromJson(const nlohmann::json& j) {
   }
   out.unit.eval_seed0 = t.at("seed").get<std::uint64_t>();
   out.unit.eval_tracks = t.at("count").get<int>();
+  if (j.contains("probe_at")) {
+    const nlohmann::json& p = j.at("probe_at");
+    if (!p.is_number_integer() || p.get<std::int64_t>() < 1 || p.get<std::int64_t>() > out.unit.config.steps) {
+      return MakeError(ErrorKind::kInvalidArgument, "bad_task", "probe_at must be a step in [1, dqn.steps]");
+    }
+    out.unit.probe_at = p.get<std::int64_t>();
+  }
   return out;
 }
 
@@ -95,11 +123,16 @@ Result<std::vector<double>> ReadDoubles(const nlohmann::json& j, const std::stri
 }  // namespace
 
 nlohmann::json ToJson(const TrainedAgent& a) {
-  return {{"steps", Doubles(a.steps)},
-          {"abs_d", Doubles(a.abs_d)},
-          {"env_steps", a.env_steps},
-          {"train_cpu_s", WireDouble(a.train_cpu_s)},
-          {"eval_cpu_s", WireDouble(a.eval_cpu_s)}};
+  nlohmann::json j = {{"steps", Doubles(a.steps)},
+                      {"abs_d", Doubles(a.abs_d)},
+                      {"env_steps", a.env_steps},
+                      {"train_cpu_s", WireDouble(a.train_cpu_s)},
+                      {"eval_cpu_s", WireDouble(a.eval_cpu_s)}};
+  if (!a.probe_steps.empty()) {
+    j["probe"] = {{"steps", Doubles(a.probe_steps)}, {"abs_d", Doubles(a.probe_abs_d)},
+                  {"cpu_s", WireDouble(a.probe_cpu_s)}};
+  }
+  return j;
 }
 
 Result<TrainedAgent> TrainedAgentFromJson(const nlohmann::json& j) {
@@ -117,6 +150,15 @@ Result<TrainedAgent> TrainedAgentFromJson(const nlohmann::json& j) {
   a.env_steps = j.at("env_steps").get<std::int64_t>();
   RA_ASSIGN_OR_RETURN(a.train_cpu_s, ReadWireDouble(j.at("train_cpu_s"), "train_cpu_s", "bad_trained_agent"));
   RA_ASSIGN_OR_RETURN(a.eval_cpu_s, ReadWireDouble(j.at("eval_cpu_s"), "eval_cpu_s", "bad_trained_agent"));
+  if (j.contains("probe")) {
+    const nlohmann::json& p = j.at("probe");
+    if (!p.is_object() || !p.contains("steps") || !p.contains("abs_d") || !p.contains("cpu_s")) {
+      return MakeError(ErrorKind::kInvalidArgument, "bad_trained_agent", "a probe needs steps, abs_d and cpu_s");
+    }
+    RA_ASSIGN_OR_RETURN(a.probe_steps, ReadDoubles(p.at("steps"), "probe.steps"));
+    RA_ASSIGN_OR_RETURN(a.probe_abs_d, ReadDoubles(p.at("abs_d"), "probe.abs_d"));
+    RA_ASSIGN_OR_RETURN(a.probe_cpu_s, ReadWireDouble(p.at("cpu_s"), "probe.cpu_s", "bad_trained_agent"));
+  }
   return a;
 }
 

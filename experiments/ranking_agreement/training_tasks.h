@@ -24,12 +24,20 @@ struct TrainingUnit {
   dqn::DqnConfig config;   // the variant at the level: env, steps and the training seed set
   std::uint64_t eval_seed0 = 0;
   int eval_tracks = 0;
+  // > 0: the same training is also evaluated greedily after this many steps, on the same
+  // tracks (the short training probe of the predictive-validity study); a multiple of
+  // 1000, the trainer's progress interval, so the probe's CPU time is read at that step.
+  std::int64_t probe_at = 0;
 };
 
 struct TrainedAgent {
   std::vector<double> steps, abs_d;  // per evaluation track
   std::int64_t env_steps = 0;        // training steps taken
   double train_cpu_s = 0, eval_cpu_s = 0;  // thread CPU time
+  // With TrainingUnit::probe_at: the network at that step, per evaluation track, and the
+  // thread CPU time of training up to it plus its evaluation (train_cpu_s includes it).
+  std::vector<double> probe_steps, probe_abs_d;
+  double probe_cpu_s = 0;
 };
 
 // Runs every unit and returns the outcomes in the units' order; `units_done(n)` reports
