@@ -8,19 +8,20 @@
 #include <gtest/gtest.h>
 
 #include "experiments/predictive_validity/predictive_study.h"
+#include "experiments/ranking_agreement/training_tasks.h"
 #include "reward/compiled_reward.h"
 
 namespace ra::experiments {
 namespace {
 
-StudyReward Reward(const char* name, const char* source) {
+StudyReward PvReward(const char* name, const char* source) {
   auto r = reward::Compile(source);
   EXPECT_TRUE(r) << source << ": " << r.error().message;
   return {name, name, std::make_shared<const reward::CompiledReward>(std::move(*r))};
 }
 
-std::vector<StudyReward> Rewards() {
-  return {Reward("centering", "off_track ? -100 : 1 - abs(d)"), Reward("leaving_pays", "off_track ? 100 : 0")};
+std::vector<StudyReward> PvRewards() {
+  return {PvReward("centering", "off_track ? -100 : 1 - abs(d)"), PvReward("leaving_pays", "off_track ? 100 : 0")};
 }
 
 PredictiveArgs Tiny(int threads) {
@@ -46,18 +47,18 @@ PredictiveArgs Tiny(int threads) {
   return a;
 }
 
-void StripTimings(nlohmann::json& j) {
+void StripCpu(nlohmann::json& j) {
   if (j.is_object()) {
     for (auto it = j.begin(); it != j.end();) {
       if (it.key().ends_with("cpu_s")) {
         it = j.erase(it);
       } else {
-        StripTimings(*it);
+        StripCpu(*it);
         ++it;
       }
     }
   } else if (j.is_array()) {
-    for (auto& v : j) StripTimings(v);
+    for (auto& v : j) StripCpu(v);
   }
 }
 
@@ -66,7 +67,7 @@ bool InOrNull(const nlohmann::json& x, double lo, double hi) {
 }
 
 TEST(PredictiveValidity, TinyStudyWritesTheDocumentedFieldsInRange) {
-  const auto rewards = Rewards();
+  const auto rewards = PvRewards();
   auto raw = RunPredictiveStudy(Tiny(2), rewards);
   ASSERT_TRUE(raw) << raw.error().message;
   const nlohmann::json j = PredictiveJson(*raw, ScorePredictive(*raw));
@@ -117,7 +118,7 @@ TEST(PredictiveValidity, TinyStudyWritesTheDocumentedFieldsInRange) {
 }
 
 TEST(PredictiveValidity, SameNumbersAtAnyThreadCountAndWhenRescored) {
-  const auto rewards = Rewards();
+  const auto rewards = PvRewards();
   auto one = RunPredictiveStudy(Tiny(1), rewards);
   auto two = RunPredictiveStudy(Tiny(2), rewards);
   ASSERT_TRUE(one && two);
@@ -128,8 +129,8 @@ TEST(PredictiveValidity, SameNumbersAtAnyThreadCountAndWhenRescored) {
   back->args.threads = 2;
   nlohmann::json c = PredictiveJson(*back, ScorePredictive(*back));
   EXPECT_EQ(c, b);  // re-scoring reads back every number it wrote
-  StripTimings(a);
-  StripTimings(b);
+  StripCpu(a);
+  StripCpu(b);
   EXPECT_EQ(a, b);
 }
 
@@ -143,6 +144,30 @@ TEST(PredictiveValidity, RejectsConfigsItCannotScore) {
   a = Tiny(1);
   a.dqn_steps = 1500;
   EXPECT_EQ(ValidatePredictive(a).error().field, "dqn_steps");
+}
+
+// A unit's probe crosses the wire like the rest of it (workers train the study's agents).
+TEST(PredictiveValidity, TheProbeRoundTripsThroughTheWireForms) {
+  TrainingUnit unit;
+  unit.config.steps = 4000;
+  unit.eval_tracks = 2;
+  unit.probe_at = 1000;
+  auto back = TrainingUnitFromJson(ToJson(unit, "centering"));
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(back->unit.probe_at, 1000);
+  unit.probe_at = 5000;  // past the training's end
+  EXPECT_FALSE(TrainingUnitFromJson(ToJson(unit, "centering")));
+  TrainedAgent agent;
+  agent.steps = {40, 12};
+  agent.abs_d = {0.1, 0.5};
+  agent.probe_steps = {3, 4};
+  agent.probe_abs_d = {1.25, 1.5};
+  agent.probe_cpu_s = 0.125;
+  auto agent_back = TrainedAgentFromJson(ToJson(agent));
+  ASSERT_TRUE(agent_back) << agent_back.error().message;
+  EXPECT_EQ(agent_back->probe_steps, agent.probe_steps);
+  EXPECT_EQ(agent_back->probe_abs_d, agent.probe_abs_d);
+  EXPECT_EQ(agent_back->probe_cpu_s, 0.125);
 }
 
 }  // namespace
