@@ -21,6 +21,23 @@ double Achievability(const mcts::RankReport& report, const mcts::RankedRow& row)
   return row.stats.mean_steps / static_cast<double>(report.config.env.max_steps);
 }
 
+// The planner's mean |d|: over the ladder's levels when there is a ladder (as the rule was
+// chosen on the areas, docs/learnability.md), else the ranking's.
+double PlannerAbsD(const mcts::RankReport& report, const mcts::RankedRow& row) {
+  if (!report.ladder) return row.stats.mean_abs_d;
+  double sum = 0;
+  int levels = 0;
+  for (const auto& level : report.ladder->levels) {
+    if (!level) continue;
+    for (const mcts::RankedRow& r : level->ranking) {
+      if (r.stats.name != row.stats.name) continue;
+      sum += r.stats.mean_abs_d;
+      ++levels;
+    }
+  }
+  return levels > 0 ? sum / levels : row.stats.mean_abs_d;
+}
+
 }  // namespace
 
 Status AttachLearnability(nlohmann::json& report_json, const mcts::RankReport& report,
@@ -39,8 +56,7 @@ Status AttachLearnability(nlohmann::json& report_json, const mcts::RankReport& r
                                                       report.config.seed0, report.config.tracks, config));
     report_json["ranking"][i]["learnability"] = learnability::ToJson(l);
     report_json["ranking"][i]["learnability"].erase("config");
-    rows.push_back({row.stats.name, Achievability(report, row), row.rank, l.effective_horizon,
-                    l.greedy_fraction.at(1)});
+    rows.push_back({row.stats.name, Achievability(report, row), PlannerAbsD(report, row), row.rank});
   }
   report_json["predicted_learner_order"] = learnability::PredictedLearnerOrder(rows);
   report_json["learner_order_rule"] = learnability::LearnerOrderRule();

@@ -7,8 +7,7 @@ namespace ra::learnability {
 
 std::vector<std::string> PredictedLearnerOrder(std::vector<LearnerRow> rows) {
   auto key = [](const LearnerRow& r) {
-    return std::make_tuple(r.achievability >= kAchievableShare ? 0 : 1, r.effective_horizon,
-                           -r.greedy_fraction_1, r.planner_rank);
+    return std::make_tuple(r.achievability >= kAchievableShare ? 0 : 1, r.planner_abs_d, r.planner_rank);
   };
   std::stable_sort(rows.begin(), rows.end(),
                    [&](const LearnerRow& a, const LearnerRow& b) { return key(a) < key(b); });
@@ -18,9 +17,8 @@ std::vector<std::string> PredictedLearnerOrder(std::vector<LearnerRow> rows) {
 }
 
 std::string LearnerOrderRule() {
-  return "provisional (not yet chosen on the design half): achievable first (planner share >= 0.5 "
-         "of max steps, or ladder area), then smaller effective horizon, then larger k=1 greedy "
-         "fraction, then the planner's order";
+  return "chosen on the suite's design half: achievable first (planner share >= 0.1 of max steps, or ladder "
+         "area), then smaller planner |d|, then the planner's order";
 }
 
 }  // namespace ra::learnability

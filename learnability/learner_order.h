@@ -1,15 +1,18 @@
 // The predicted learner order (docs/learnability.md, "The combined rule"): candidates
-// ordered by what a learner is predicted to reach, from the planner's achievability and
-// the reward's learnability. PROVISIONAL: written down before any agent was trained on
-// the suite's design half, so it is not yet chosen on data.
+// ordered by what a learner is predicted to reach. Chosen on the reward suite's design
+// half (experiments/reward_suite/design/results.md) among the candidates listed in
+// docs/learnability.md, before anything ran on the validation half.
 //
 // Rule, lexicographic:
 //   1. achievable first: achievability ≥ kAchievableShare (a reward under which even a
-//      perfect-model search leaves the lane early will not train an agent that stays);
-//   2. smaller effective horizon first (the paper's predictor of sample complexity);
-//   3. larger greedy fraction at k = 1 first (more states where the immediate signal
-//      already points the right way);
-//   4. the planner's own order (steps, then |d|) last.
+//      perfect-model search quits within the first tenth of the episode trains agents
+//      that quit too: the negative-living case);
+//   2. smaller planner |d| first (how closely the planner's path holds the centre line
+//      under the reward: the agents' tracking followed it at every level of the design
+//      half, where the planner's steps did not);
+//   3. the planner's own order (steps, then |d|) last.
+// The learnability measures (effective horizon, k = 1 greedy fraction, action gap) are
+// not in it: every combination with them ordered the design half worse (same page).
 #pragma once
 
 #include <string>
@@ -17,16 +20,15 @@
 
 namespace ra::learnability {
 
-inline constexpr double kAchievableShare = 0.5;
+inline constexpr double kAchievableShare = 0.1;
 
 struct LearnerRow {
   std::string name;
   // Normalised achievement in [0, 1]: the ladder area when there is a ladder, else mean
   // steps / max_steps.
   double achievability = 0;
+  double planner_abs_d = 0;    // the planner's mean |d|, m (mean over the levels with a ladder)
   int planner_rank = 0;        // 1 = the planner's best (its steps, then |d|)
-  int effective_horizon = 0;   // Learnability::effective_horizon (max_k + 1 = beyond)
-  double greedy_fraction_1 = 0;
 };
 
 // Names in predicted order, best first; the order of equal rows is the planner's.

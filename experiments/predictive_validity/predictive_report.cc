@@ -210,7 +210,7 @@ std::string PredictiveMarkdown(const PredictiveRaw& raw, const PredictiveScores&
   md += "Combined rule: " + learnability::LearnerOrderRule() + ".\n\n";
   md += "τ is Kendall's τ-b, ρ Spearman's, each against the agents' strict order (mean steps, then |d|), "
         "with a 95 % percentile-bootstrap interval over rewards; CPU-s is per reward (the predictor's own "
-        "measurement; the combined rule's is planner + learnability).\n\n";
+        "measurement; the combined rule's is the planner's, whose numbers it reads).\n\n";
   for (const ScoredLevel& c : scores.columns) {
     md += fmt::format("## {} — against the {}\n\n", c.label, c.target);
     md += "| predictor | τ [95 % CI] | ρ [95 % CI] | CPU-s per reward |\n|---|---|---|---:|\n";

@@ -38,8 +38,8 @@ ScoredLevel Score(const std::vector<std::string>& names, const ColumnInputs& in,
   const std::vector<double> planner_order = OrderScore(names, in.planner_steps, in.planner_abs_d);
   std::vector<learnability::LearnerRow> rows;
   for (std::size_t r = 0; r < names.size(); ++r) {
-    rows.push_back({names[r], in.planner_steps[r] / max_steps, static_cast<int>(-planner_order[r]),
-                    in.effective_horizon[r], in.greedy[r]});
+    rows.push_back({names[r], in.planner_steps[r] / max_steps, in.planner_abs_d[r],
+                    static_cast<int>(-planner_order[r])});
   }
   col.predicted_order = learnability::PredictedLearnerOrder(rows);
   std::vector<double> combined(names.size()), neg_d, neg_h;
@@ -64,10 +64,11 @@ ScoredLevel Score(const std::vector<std::string>& names, const ColumnInputs& in,
   for (const std::string& p : PredictorNames()) {
     col.agreement[p] = AgreeOverRewards(col.predicted.at(p), col.trained, resamples, MixSeed(seed, ++stream));
   }
+  // The combined rule's cost is that of what it reads (learner_order.h): the planner's.
   const double planner = Mean(in.planner_cpu), learn = Mean(in.learn_cpu);
   col.cpu_s = {{"planner_order", planner}, {"planner_steps", planner}, {"planner_abs_d", planner},
                {"ladder_area", Mean(in.area_cpu)}, {"effective_horizon", learn}, {"action_gap", learn},
-               {"combined", planner + learn}, {"probe", Mean(in.probe_cpu)}};
+               {"combined", planner}, {"probe", Mean(in.probe_cpu)}};
   col.trained_cpu_s = Mean(in.train_cpu);
   return col;
 }

@@ -114,17 +114,19 @@ TEST(LearnabilityTest, BadConfigIsAnError) {
   EXPECT_NE(l.error().message.find("learnability.rollouts"), std::string::npos);
 }
 
-// The documented rule (learner_order.h) on a fixed table.
+// The documented rule (learner_order.h) on a fixed table: achievable (share >= 0.1)
+// first, then smaller planner |d|, then the planner's order.
 TEST(LearnerOrderTest, RuleGivesDocumentedOrder) {
   std::vector<LearnerRow> rows = {
-      {"sparse", 1.0, 1, 5, 0.40},    // planner's best, not learnable within max_k
-      {"dense", 1.0, 2, 1, 0.97},     // learnable at k = 1
-      {"shaped", 1.0, 3, 1, 0.99},    // also k = 1, stronger one-step signal
-      {"quitter", 0.1, 4, 1, 1.00},   // not achievable: last whatever its signal
-      {"medium", 0.8, 5, 2, 0.90},
+      {"loose", 1.0, 0.40, 1},     // the planner's best on steps, but it drifts
+      {"tight", 1.0, 0.05, 4},     // holds the centre line: first
+      {"quitter", 0.05, 0.01, 5},  // not achievable (quits in the first tenth): last, whatever its |d|
+      {"partial", 0.3, 0.10, 6},   // achievable though it leaves the lane at times
+      {"tied_a", 1.0, 0.20, 3},    // equal |d|: the planner's order decides
+      {"tied_b", 1.0, 0.20, 2},
   };
   EXPECT_EQ(PredictedLearnerOrder(rows),
-            (std::vector<std::string>{"shaped", "dense", "medium", "sparse", "quitter"}));
+            (std::vector<std::string>{"tight", "partial", "tied_b", "tied_a", "loose", "quitter"}));
 }
 
 }  // namespace
