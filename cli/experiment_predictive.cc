@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -96,7 +97,15 @@ int Run(PredictiveCliArgs a) {
     if (!callback) return {};
     return [bar, callback](double f) { callback(f); };
   };
-  auto raw = experiments::RunPredictiveStudy(a.study, rewards, bars);
+  std::optional<experiments::PredictiveRaw> agents;
+  if (!a.study.agents_from.empty()) {
+    auto text = ReadInput(a.study.agents_from);
+    if (!text) return Fail(text.error(), kExitUsage);
+    auto from = experiments::PredictiveRawFromJson(nlohmann::json::parse(*text, nullptr, false));
+    if (!from) return Fail(from.error(), kExitUsage);
+    agents = std::move(*from);
+  }
+  auto raw = experiments::RunPredictiveStudy(a.study, rewards, bars, agents ? &*agents : nullptr);
   if (!raw) return Fail(raw.error(), raw.error().kind == ErrorKind::kInvalidArgument ? kExitUsage : kExitFailure);
   return WriteAll(a.out_dir.empty() ? "." : a.out_dir, *raw);
 }
@@ -133,6 +142,9 @@ void AddPredictiveValidity(CLI::App& experiment, CliContext& ctx) {
   sub->add_option("--threads", a->study.threads, "Threads (0 = all cores; the numbers do not depend on it)");
   sub->add_option("--bootstrap", a->study.bootstrap, "Reward resamples per interval");
   sub->add_option("--rescore", a->rescore, "Score an existing results.json again (no measurement)");
+  sub->add_option("--agents-from", a->study.agents_from,
+                  "Take the trained agents from this results.json (same rewards and training config); "
+                  "measure only planner and learnability");
   sub->callback([a, &ctx, sub] {
     a->study.command_line = "rewardaudit experiment predictive-validity";
     for (const CLI::Option* o : sub->get_options()) {

@@ -43,7 +43,8 @@ nlohmann::json ConfigJson(const PredictiveArgs& a) {
           {"planner", mcts::ToJson(PinnedPlanner(a))},
           {"learnability", learnability::ToJson(a.learnability)},
           {"max_steps", a.max_steps},
-          {"bootstrap", a.bootstrap}};
+          {"bootstrap", a.bootstrap},
+          {"agents_from", a.agents_from}};
 }
 
 nlohmann::json RewardLevelJson(const std::string& name, const RewardLevel& x) {
@@ -153,6 +154,7 @@ Result<PredictiveRaw> PredictiveRawFromJson(const nlohmann::json& j) {
   a.paper_frame_stack = c.value("paper_frame_stack", a.paper_frame_stack);
   a.max_steps = c.value("max_steps", a.max_steps);
   a.bootstrap = c.value("bootstrap", a.bootstrap);
+  a.agents_from = c.value("agents_from", a.agents_from);
   if (c.contains("planner")) {
     RA_ASSIGN_OR_RETURN(mcts::MctsConfig m, mcts::MctsConfigFromJson(c.at("planner")));
     a.iterations = m.iterations;
@@ -206,6 +208,10 @@ std::string PredictiveMarkdown(const PredictiveRaw& raw, const PredictiveScores&
   }
   md += fmt::format("planner pinned at K = {}, H = {}, γ = {}, {} rollouts, fixed per-decision budget. ",
                     a.iterations, a.depth, a.gamma, mcts::RolloutName(a.rollout));
+  if (!a.agents_from.empty()) {
+    md += "The agents (DQN, probe, paper agent) are those of `" + a.agents_from +
+          "`, not trained again; only the planner and learnability were measured. ";
+  }
   md += fmt::format("Total {:.0f} CPU-s.\n\n", raw.total_cpu_s);
   md += "Combined rule: " + learnability::LearnerOrderRule() + ".\n\n";
   md += "τ is Kendall's τ-b, ρ Spearman's, each against the agents' strict order (mean steps, then |d|), "

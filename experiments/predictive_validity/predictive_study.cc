@@ -123,6 +123,33 @@ Status TrainAgents(const PredictiveArgs& a, const std::vector<StudyReward>& rewa
   return {};
 }
 
+// The agents of an earlier run, when it trained exactly what this run would.
+Status CopyAgents(const PredictiveArgs& a, const PredictiveRaw& from, PredictiveRaw& raw) {
+  const PredictiveArgs& f = from.args;
+  if (from.names != raw.names || f.speeds != a.speeds || f.tracks != a.tracks || f.seed0 != a.seed0 ||
+      f.dqn_steps != a.dqn_steps || f.train_seeds != a.train_seeds || f.probe_fraction != a.probe_fraction ||
+      f.paper_agent != a.paper_agent || f.paper_speed != a.paper_speed ||
+      f.paper_frame_stack != a.paper_frame_stack || f.max_steps != a.max_steps) {
+    return FieldError("agents_from", "its rewards, levels, tracks or training config differ from this run's");
+  }
+  for (std::size_t l = 0; l < raw.levels.size(); ++l) {
+    for (std::size_t r = 0; r < raw.names.size(); ++r) {
+      const RewardLevel& x = from.levels[l][r];
+      RewardLevel& y = raw.levels[l][r];
+      y.dqn_steps = x.dqn_steps;
+      y.dqn_abs_d = x.dqn_abs_d;
+      y.probe_steps = x.probe_steps;
+      y.probe_abs_d = x.probe_abs_d;
+      y.train_cpu_s = x.train_cpu_s;
+      y.probe_cpu_s = x.probe_cpu_s;
+      y.paper_steps = x.paper_steps;
+      y.paper_abs_d = x.paper_abs_d;
+      y.paper_train_cpu_s = x.paper_train_cpu_s;
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 Status ValidatePredictive(const PredictiveArgs& a) {
@@ -167,7 +194,7 @@ std::int64_t ProbeStep(const PredictiveArgs& a) {
 }
 
 Result<PredictiveRaw> RunPredictiveStudy(const PredictiveArgs& a, const std::vector<StudyReward>& rewards,
-                                         const ProgressFor& progress) {
+                                         const ProgressFor& progress, const PredictiveRaw* agents) {
   RA_TRY(ValidatePredictive(a));
   PredictiveRaw raw;
   raw.args = a;
@@ -184,7 +211,11 @@ Result<PredictiveRaw> RunPredictiveStudy(const PredictiveArgs& a, const std::vec
     }
   }
   bar = {};
-  RA_TRY(TrainAgents(a, rewards, progress, raw));
+  if (agents != nullptr) {
+    RA_TRY(CopyAgents(a, *agents, raw));
+  } else {
+    RA_TRY(TrainAgents(a, rewards, progress, raw));
+  }
   return raw;
 }
 

@@ -50,6 +50,11 @@ struct PredictiveArgs {
   int max_steps = 1000;
   int threads = 0;                        // 0 = all cores; the numbers do not depend on it
   int bootstrap = 1000;                   // reward resamples per interval
+  // Non-empty: the agents (DQN, probe, paper agent) are not trained but taken from this
+  // earlier results.json of the same rewards, levels, tracks and training config, so a
+  // planner setting can be compared against the same agents (docs/learnability.md,
+  // "One objective on both sides").
+  std::string agents_from;
   std::string command_line;
 };
 
@@ -86,9 +91,11 @@ struct PredictiveRaw {
   double total_cpu_s = 0;
 };
 
-// Measures every reward at every level (ValidatePredictive first).
+// Measures every reward at every level (ValidatePredictive first). With `agents` (the
+// raw measurements read from args.agents_from) the agents' fields are copied from it
+// instead of trained; kInvalidArgument when its rewards or training config differ.
 Result<PredictiveRaw> RunPredictiveStudy(const PredictiveArgs& args, const std::vector<StudyReward>& rewards,
-                                         const ProgressFor& progress = {});
+                                         const ProgressFor& progress = {}, const PredictiveRaw* agents = nullptr);
 
 // The predictors, in report order: "planner_order" (the ranking: steps, then |d|),
 // "planner_steps", "planner_abs_d", "ladder_area", "effective_horizon", "action_gap",

@@ -146,6 +146,32 @@ TEST(PredictiveValidity, RejectsConfigsItCannotScore) {
   EXPECT_EQ(ValidatePredictive(a).error().field, "dqn_steps");
 }
 
+// Another planner setting against the same agents: the agents are copied, not trained,
+// and only from a run that trained exactly what this one would.
+TEST(PredictiveValidity, AgentsFromAnEarlierRunAreReusedOnlyWhenTheyMatch) {
+  const auto rewards = PvRewards();
+  auto first = RunPredictiveStudy(Tiny(2), rewards);
+  ASSERT_TRUE(first) << first.error().message;
+  PredictiveArgs deeper = Tiny(2);
+  deeper.depth = 20;
+  deeper.agents_from = "first/results.json";
+  auto second = RunPredictiveStudy(deeper, rewards, {}, &*first);
+  ASSERT_TRUE(second) << second.error().message;
+  for (std::size_t l = 0; l < first->levels.size(); ++l) {
+    for (std::size_t r = 0; r < rewards.size(); ++r) {
+      EXPECT_EQ(second->levels[l][r].dqn_steps, first->levels[l][r].dqn_steps);
+      EXPECT_EQ(second->levels[l][r].probe_steps, first->levels[l][r].probe_steps);
+      EXPECT_EQ(second->levels[l][r].paper_steps, first->levels[l][r].paper_steps);
+    }
+  }
+  EXPECT_EQ(PredictiveJson(*second, ScorePredictive(*second)).at("config").at("planner").at("depth"), 20);
+  PredictiveArgs other = deeper;
+  other.tracks = 3;
+  auto mismatch = RunPredictiveStudy(other, rewards, {}, &*first);
+  ASSERT_FALSE(mismatch);
+  EXPECT_EQ(mismatch.error().field, "agents_from");
+}
+
 // A unit's probe crosses the wire like the rest of it (workers train the study's agents).
 TEST(PredictiveValidity, TheProbeRoundTripsThroughTheWireForms) {
   TrainingUnit unit;
