@@ -100,13 +100,17 @@ Result<Learnability> Measure(std::shared_ptr<const reward::RewardFn> reward, con
   if (reward == nullptr) return MakeError(ErrorKind::kInvalidArgument, "invalid_argument", "learnability: no reward");
   const int tracks = std::max(1, std::min(config.tracks, ranking_tracks));
   const std::vector<int> depths = config.Depths();
+  // The optimal set is what the full-budget planner judges (docs/learnability.md): an
+  // adaptive budget would judge from searches cut short where the actions look alike.
+  mcts::MctsConfig judge_mcts = mcts;
+  judge_mcts.decision_budget = mcts::DecisionBudget::kFixed;
 
   // Phase 1, per track: sample and judge its states.
   std::vector<TrackResult> per_track(static_cast<std::size_t>(tracks));
   ParallelFor(per_track.size(), config.threads, [&](std::size_t t) {
     const double cpu0 = ThreadCpuSeconds();
     TrackResult& out = per_track[t];
-    out.states = SampleTrack(seed0 + t, env_config, mcts, reward, config, &out.sim_steps);
+    out.states = SampleTrack(seed0 + t, env_config, judge_mcts, reward, config, &out.sim_steps);
     out.cpu_s = ThreadCpuSeconds() - cpu0;
   });
   std::vector<std::pair<int, const JudgedState*>> work;

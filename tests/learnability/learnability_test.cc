@@ -76,6 +76,25 @@ TEST(LearnabilityTest, SameNumbersAtAnyThreadCount) {
   EXPECT_EQ(a, b);
 }
 
+// The optimal set is the full-budget planner's: a ranking planned with the adaptive budget
+// measures the same learnability as one planned with K every decision.
+TEST(LearnabilityTest, JudgesWithTheFullBudgetWhateverTheRankingsBudget) {
+  World w;
+  w.mcts.depth = 10;
+  w.env.lane_half_width = 1.5;
+  auto reward = Reward("1 - abs(d)");
+  w.mcts.decision_budget = mcts::DecisionBudget::kFixed;
+  auto fixed = Measure(reward, w.env, w.mcts, 5, 3, w.config);
+  w.mcts.decision_budget = mcts::DecisionBudget::kAdaptive;
+  auto adaptive = Measure(reward, w.env, w.mcts, 5, 3, w.config);
+  ASSERT_TRUE(fixed.has_value() && adaptive.has_value());
+  EXPECT_EQ(fixed->sim_steps, adaptive->sim_steps);
+  nlohmann::json a = ToJson(*fixed), b = ToJson(*adaptive);
+  a.erase("cpu_s");
+  b.erase("cpu_s");
+  EXPECT_EQ(a, b);
+}
+
 TEST(LearnabilityTest, JsonFieldsInRange) {
   World w;
   w.env.lane_half_width = 1.5;
