@@ -41,12 +41,7 @@ submit() {  # submit API JSON: prints the new job's id
 start_server "$LIVE" live
 LIVE_API=$api
 live_pid=${pids[-1]}
-ids=""
-for r in 1 2 3; do
-  id=$(curl -sS --fail-with-body -H 'Content-Type: text/plain' --data-binary "@$src/reward/specs/paper_r$r.rwd" \
-    "$LIVE_API/v1/rewards?name=paper_r$r" | json 'd["id"]')
-  ids="$ids${ids:+,}\"$id\""
-done
+ids=$(paper_rewards "$LIVE_API" 3)
 RANK=$(submit "$LIVE_API" "{\"kind\": \"rank\", \"rewards\": [$ids], \"tracks\": {\"seed\": 0, \"count\": 3},
   \"mcts\": {\"iterations\": 20, \"depth\": 20}, \"env\": {\"max_steps\": 150}}")
 [ "$(wait_final "$LIVE_API" "$RANK" | json 'd["state"]')" = succeeded ] || fail "rank job $RANK did not succeed"

@@ -112,6 +112,18 @@ start_server() {
   wait_until 60 "server on $db did not start" curl -sf "$api/healthz"
 }
 
+# paper_rewards API N: registers reward/specs/paper_r1…rN.rwd; prints their ids as a JSON
+# list's items ("id1","id2",…).
+paper_rewards() {
+  local ids="" r id
+  for r in $(seq "$2"); do
+    id=$(curl -sS --fail-with-body -H 'Content-Type: text/plain' --data-binary "@$src/reward/specs/paper_r$r.rwd" \
+      "$1/v1/rewards?name=paper_r$r" | json 'd["id"]')
+    ids="$ids${ids:+,}\"$id\""
+  done
+  echo "$ids"
+}
+
 # wait_final API ID [POLLS]: the job's JSON once final (POLLS long polls of 30 s, default 20).
 # The time the last poll answered (epoch seconds) goes to $work/answered_at.
 wait_final() {

@@ -24,13 +24,8 @@ URL=$(cat "$work/pg/url")
 # submit API: registers the paper rewards and submits the rank job; prints its id. Small on
 # purpose (30 episodes, 6 tasks of 5): the hold, not the job's length, keeps it unfinished.
 submit() {
-  local api=$1 ids=""
-  for r in 1 2 3 4 5; do
-    local id
-    id=$(curl -sS --fail-with-body -H 'Content-Type: text/plain' --data-binary "@$src/reward/specs/paper_r$r.rwd" \
-      "$api/v1/rewards?name=paper_r$r" | json 'd["id"]')
-    ids="$ids${ids:+,}\"$id\""
-  done
+  local api=$1 ids
+  ids=$(paper_rewards "$api" 5)
   curl -sS --fail-with-body "$api/v1/jobs" -H 'Content-Type: application/json' -d "{
     \"kind\": \"rank\", \"rewards\": [$ids], \"tracks\": {\"seed\": 3, \"count\": 6},
     \"mcts\": {\"iterations\": 40, \"depth\": 15}, \"env\": {\"max_steps\": 150}}" | json 'd["id"]'

@@ -37,12 +37,8 @@ script=$src/deploy/slurm/rewardaudit-workers.sbatch
 # The reference: the same rank job on the SQLite default, whole in one process; it runs
 # while the Slurm part below waits on its events.
 submit_rank() {  # submit_rank API: the paper rewards' rank job; prints its id
-  local api=$1 ids="" r id
-  for r in 1 2 3 4 5; do
-    id=$(curl -sS --fail-with-body -H 'Content-Type: text/plain' --data-binary "@$src/reward/specs/paper_r$r.rwd" \
-      "$api/v1/rewards?name=paper_r$r" | json 'd["id"]')
-    ids="$ids${ids:+,}\"$id\""
-  done
+  local api=$1 ids
+  ids=$(paper_rewards "$api" 5)
   curl -sS --fail-with-body "$api/v1/jobs" -H 'Content-Type: application/json' -d "{
     \"kind\": \"rank\", \"rewards\": [$ids], \"tracks\": {\"seed\": 5, \"count\": 8},
     \"mcts\": {\"iterations\": 80, \"depth\": 15}, \"env\": {\"max_steps\": 200}}" | json 'd["id"]'
