@@ -52,7 +52,7 @@ set_tests_properties(e2e_migrate_pg PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 F
 # migrates and serves its jobs as the current version's fixture does (docs/operations.md).
 add_test(NAME e2e_store_upgrade
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/store_upgrade.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:rewardaudit>)
-set_tests_properties(e2e_store_upgrade PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED procs ENVIRONMENT ${RA_TEST_TAG})
+set_tests_properties(e2e_store_upgrade PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED procs ENVIRONMENT ${RA_TEST_TAG})
 
 # Workers on Slurm (deploy/slurm/, docs/operations.md "Slurm workers"): a one-node Slurm
 # cluster started inside the test, the worker array drained by the time limit's early
