@@ -18,6 +18,7 @@
 #include "cli/rank_learnability.h"
 #include "cli/rank_mpc.h"
 #include "cli/spec_files.h"
+#include "learnability/rank_axis.h"
 #include "mcts/ladder.h"
 #include "mcts/mcts_policy.h"
 #include "mcts/rank.h"
@@ -347,9 +348,9 @@ int RunRank(RankArgs& args) {
     }
   }
   if (args.learnability) {
-    std::vector<LearnabilityCandidate> learn_candidates;
+    std::vector<learnability::LearnabilityCandidate> learn_candidates;
     for (const LoadedSpec& spec : *specs) learn_candidates.push_back({spec.name, spec.reward});
-    if (auto st = AttachLearnability(report_json, *report, learn_candidates, args.learn); !st) {
+    if (auto st = learnability::AttachLearnability(report_json, *report, learn_candidates, args.learn); !st) {
       std::fprintf(stderr, "error: %s\n", st.error().message.c_str());
       return st.error().kind == ErrorKind::kInvalidArgument ? kExitUsage : kExitFailure;
     }
