@@ -240,6 +240,7 @@ components:
         study: {$ref: '#/components/schemas/StudyConfig', description: "study: the ranking-agreement study across difficulty ladders (docs/config.md StudyConfig); the only key of a study job besides rewards."}
         compare: {$ref: '#/components/schemas/CompareJobOptions'}
         analysis: {type: boolean, default: true, description: "rank: with two candidates or more, also compare them (docs/analysis.md) into result.analysis and the distance.svg artifact; false skips it (and is then part of the config)."}
+        learnability: {type: boolean, default: false, description: "rank (with or without a ladder): also measure each ranked candidate's learnability (docs/learnability.md) into its row's learnability and the result's predicted_learner_order, learner_order_rule and learnability_config, as rank --learnability does; true is then part of the config."}
         tracks: {$ref: '#/components/schemas/Tracks', description: "Evaluation tracks; the default count and the cap depend on the kind (docs/config.md)."}
         adaptive: {type: boolean, default: false, description: "rank: successive elimination on paired differences."}
         adaptive_round: {type: integer, minimum: 2, maximum: 10000, default: 10, description: "rank: episodes per candidate per adaptive round."}
@@ -512,6 +513,22 @@ components:
         separated_from_next: {type: boolean, description: The paired test on steps separates this row from the next.}
         abs_d_separated_from_next: {type: boolean, description: "The |d| tie-break separates this row from the next (shown as 'NOT separated (|d| is)' when steps do not)."}
         settled_early: {type: boolean}
+        learnability: {$ref: '#/components/schemas/Learnability'}
+    Learnability:
+      type: object
+      required: [effective_horizon, effective_horizon_above_max_k, effective_horizon_ci95, greedy_fraction, chance_fraction, action_gap, states, tracks, sim_steps, cpu_s]
+      description: "A ranked candidate's learnability (docs/learnability.md), in ranking rows of a rank job that asked for \"learnability\": true."
+      properties:
+        effective_horizon: {type: integer, minimum: 1, description: "Smallest lookahead depth k whose greedy choice is optimal on at least the threshold's share of states; max_k + 1 when none is."}
+        effective_horizon_above_max_k: {type: boolean, description: No depth up to max_k reached the threshold.}
+        effective_horizon_ci95: {type: array, minItems: 2, maxItems: 2, items: {type: integer}, description: "[lo, hi], percentile bootstrap over tracks (same encoding as effective_horizon)."}
+        greedy_fraction: {type: object, additionalProperties: {type: number, minimum: 0, maximum: 1}, description: "Lookahead depth k (\"1\", \"2\", \"4\", …) → share of states solved."}
+        chance_fraction: {type: number, minimum: 0, maximum: 1, description: The share a uniformly random action would solve.}
+        action_gap: {type: number, description: "Median over states of the random policy's gap between the two best actions over its standard error."}
+        states: {type: integer}
+        tracks: {type: integer}
+        sim_steps: {type: integer}
+        cpu_s: {type: number}
     FailedCandidate:
       type: object
       required: [name, error]
@@ -588,6 +605,9 @@ components:
         planning: {type: object, description: "Search iterations spent (decision_budget, iterations, decisions, iterations_fixed_budget, fraction_of_fixed)."}
         ladder: {$ref: '#/components/schemas/LadderResult'}
         analysis: {$ref: '#/components/schemas/RankAnalysis'}
+        predicted_learner_order: {type: array, items: {type: string}, description: "With \"learnability\": true: the ranked names in the order learner_order_rule predicts trained agents reach (docs/learnability.md)."}
+        learner_order_rule: {type: string, description: "With \"learnability\": true: the rule behind predicted_learner_order, in words."}
+        learnability_config: {type: object, description: "With \"learnability\": true: the learnability measurement's config (tracks, planner_states, random_states, prefix_steps, rollouts, max_k, threshold, optimal_z, seed, bootstrap_resamples)."}
     RankAnalysis:
       type: object
       description: |

@@ -25,7 +25,7 @@ ra_add_library(ra_service
   SOURCES ${RA_SERVICE_SOURCES}
   DEPS ra_sim ra_reward ra_common PkgConfig::HTTPLIB SQLite::SQLite3 PkgConfig::PQ
        nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt Threads::Threads
-       ra_experiments ra_plots ra_dashboard ra_mcts ra_dqn ra_baselines ra_solvers ra_gate ra_analysis OpenSSL::SSL OpenSSL::Crypto
+       ra_experiments ra_plots ra_dashboard ra_learnability ra_mcts ra_dqn ra_baselines ra_solvers ra_gate ra_analysis OpenSSL::SSL OpenSSL::Crypto
   PCH <spdlog/spdlog.h>)
 # These keep helpers named like train_job.cc's and migrate_sqlite.cc's.
 ra_unity_alone(${CMAKE_CURRENT_SOURCE_DIR}/jobs/tune_job.cc ${CMAKE_CURRENT_SOURCE_DIR}/ops/migrate_postgres.cc)

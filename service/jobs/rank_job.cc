@@ -3,7 +3,8 @@
 // first evaluation track, and the winner's search tree at its first decision. With two
 // candidates or more, the reward analysis of docs/analysis.md too (unless "analysis":
 // false): classes, the distance matrix and the bank's tau in the result's "analysis",
-// the heatmap as distance.svg.
+// the heatmap as distance.svg. With "learnability": true, the learnability axis of
+// docs/learnability.md beside the planner's, as `rank --learnability` attaches it.
 
 #include "baselines/reference_policies.h"
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "analysis/compare.h"
+#include "learnability/rank_axis.h"
 #include "mcts/mcts_policy.h"
 #include "mcts/rank.h"
 #include "service/wire/json_text.h"
@@ -46,12 +48,16 @@ std::string RankingCsv(const mcts::RankReport& report) {
 nlohmann::json EngineConfig(const nlohmann::json& config) {
   nlohmann::json j = WithoutGenericKeys(config);
   j.erase("analysis");
+  j.erase("learnability");
   return j;
 }
 
 // A normalised config holds "analysis" only when it is false, so that the configs (and
 // cache keys) of rank jobs that leave it out are what they were before it existed.
 bool AnalysisWanted(const nlohmann::json& config) { return config.value("analysis", true); }
+
+// Likewise "learnability" is in a normalised config only when true.
+bool LearnabilityWanted(const nlohmann::json& config) { return config.value("learnability", false); }
 
 // The comparison of the candidates before (not instead of) the search, on the ranking's
 // environment, discount and first tracks at the synchronous route's defaults: well under
@@ -109,9 +115,13 @@ class RankKind final : public JobKind {
     if (request.contains("analysis") && !request["analysis"].is_boolean()) {
       return FieldError("analysis", "must be a boolean (false: no reward analysis in the result)");
     }
+    if (request.contains("learnability") && !request["learnability"].is_boolean()) {
+      return FieldError("learnability", "must be a boolean (true: the learnability axis in the result)");
+    }
     RA_ASSIGN_OR_RETURN(auto config, mcts::RankConfigFromJson(EngineConfig(request)));
     nlohmann::json normalised = mcts::ToJson(config);
     if (!AnalysisWanted(request)) normalised["analysis"] = false;
+    if (LearnabilityWanted(request)) normalised["learnability"] = true;
     return normalised;
   }
 
@@ -135,6 +145,14 @@ class RankKind final : public JobKind {
                         mcts::Rank(candidates, config, ctx.control, baselines::StandardReferences(), executor));
     JobOutput out;
     out.result = mcts::ToJson(report, false);
+    if (LearnabilityWanted(ctx.config) && !ctx.control.Cancelled()) {
+      std::vector<learnability::LearnabilityCandidate> learn;
+      for (const auto& cand : candidates) learn.push_back({cand.name, cand.reward});
+      RA_TRY(learnability::AttachLearnability(out.result, report, learn, {}));
+      for (const auto& row : out.result.at("ranking")) {
+        if (row.contains("learnability")) out.sim_steps += row["learnability"].at("sim_steps").get<std::int64_t>();
+      }
+    }
     out.sim_steps = report.sim_steps;
     out.artifacts.push_back({"report.json", "report", "application/json", DumpJson(mcts::ToJson(report, true)), ""});
     out.artifacts.push_back({"ranking.csv", "report", "text/csv", RankingCsv(report), ""});

@@ -206,8 +206,8 @@ TEST(OpenApi, ServerResponsesSatisfyTheSpec) {
   EXPECT_EQ(metrics->status, 200);
 }
 
-// A rank job with a ladder: its job, its result (RankResult with the ladder) and the
-// plot route's answers match the contract.
+// A rank job with a ladder and the learnability axis: its job, its result (RankResult with
+// the ladder and each row's learnability) and the plot route's answers match the contract.
 TEST(OpenApi, RankLadderJobSatisfiesTheSpec) {
   testing::TestServer s({.workers = 1});
   auto c = s.Client();
@@ -217,6 +217,7 @@ TEST(OpenApi, RankLadderJobSatisfiesTheSpec) {
                      {"mcts", {{"iterations", 10}, {"rollout", "hold"}, {"reuse", true}}},
                      {"env", {{"max_steps", 30}}},
                      {"references", false},
+                     {"learnability", true},
                      {"ladder", {{"axis", "iterations"}, {"levels", {5, 10}}}}};
   auto queued = c.Post("/v1/jobs", body.dump(), "application/json");
   Conforms(queued, "post", "/v1/jobs");
@@ -228,6 +229,9 @@ TEST(OpenApi, RankLadderJobSatisfiesTheSpec) {
   EXPECT_EQ(Check(job["result"], json{{"$ref", "#/components/schemas/RankResult"}}, "result"), "");
   EXPECT_EQ(Check(job["config"]["mcts"], json{{"$ref", "#/components/schemas/MctsConfig"}}, "config.mcts"), "");
   ASSERT_TRUE(job["result"].contains("ladder"));
+  EXPECT_TRUE(job["result"]["ranking"][0].contains("learnability")) << job["result"].dump();
+  EXPECT_EQ(Check(job["result"]["ranking"][0]["learnability"], json{{"$ref", "#/components/schemas/Learnability"}},
+                  "learnability"), "");
   EXPECT_EQ(Check(json{{"axis", "speed"}}, json{{"$ref", "#/components/schemas/LadderRequest"}}, "ladder"),
             "ladder: missing required key 'levels'");
   auto bad = c.Post("/v1/jobs", json{{"kind", "rank"}, {"rewards", body["rewards"]}, {"ladder", {{"axis", "speed"}}}}.dump(),
