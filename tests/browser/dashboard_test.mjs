@@ -258,6 +258,36 @@ async function main() {
     await page.waitForSelector(`tr[data-job="${jobId}"] .state-succeeded`);
   });
 
+  await step('a rank job with "learnability": true shows the learner order beside the planner\'s', async () => {
+    const body = {
+      kind: 'rank',
+      rewards: [{ name: 'survive', source: 'off_track ? 0 : 1' }, { name: 'center', source: 'off_track ? -1 : 1 - abs(d)' }],
+      tracks: { seed: 0, count: 2 }, mcts: { iterations: 10 }, env: { max_steps: 30 }, references: false,
+      analysis: false, learnability: true,
+    };
+    const queued = await page.evaluate(async (b) => {
+      const r = await fetch('/v1/jobs', { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(b) });
+      return { status: r.status, body: await r.json() };
+    }, body);
+    expect(queued.status === 202, `learnability job queued: ${JSON.stringify(queued)}`);
+    await page.goto(`${base}/#/jobs/${queued.body.id}`);
+    await page.waitForSelector('#job-state .state-succeeded', { timeout: 120000 });
+    await page.waitForSelector('#learnability-table');
+    const job = await page.evaluate(async (id) => (await fetch(`/v1/jobs/${id}`)).json(), queued.body.id);
+    const names = await page.locator('#learnability-table tbody th[scope=row]').allTextContents();
+    expect(JSON.stringify(names) === JSON.stringify(job.result.predicted_learner_order),
+      `rows in the predicted learner order ${JSON.stringify(job.result.predicted_learner_order)}: ${names}`);
+    const learner = await page.textContent('#learnability-table caption');
+    expect(learner.startsWith('Learner: can a learner pick this reward up?'), `learner caption: ${learner}`);
+    const planner = await page.textContent('#ranking-table caption');
+    expect(planner.startsWith('Planner: what does a perfect-model search reach'), `planner caption: ${planner}`);
+    const first = job.result.ranking.find((r) => r.name === names[0]);
+    const cells = await page.locator('#learnability-table tbody tr').first().locator('td').allTextContents();
+    expect(cells[1] === String(first.rank), `planner rank beside the learner's: ${cells}`);
+    expect(cells[2].startsWith(String(first.learnability.effective_horizon)) || cells[2].startsWith('>'),
+      `effective horizon ${first.learnability.effective_horizon}: ${cells}`);
+  });
+
   await step('a compare job shows the equivalence classes and the distance heatmap', async () => {
     const body = {
       kind: 'compare',

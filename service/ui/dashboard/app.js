@@ -772,9 +772,40 @@
       body.append(h('tr', { class: 'refs-head' }, h('td', { colspan: head.length }, 'References (same tracks, not ranked)')));
       refs.forEach((r) => body.append(r));
     }
+    // Beside the learnability table, say which question each one answers.
+    const caption = result.predicted_learner_order
+      ? 'Planner: what does a perfect-model search reach under each reward? Mean steps before leaving the lane, best first'
+      : 'Ranking: mean steps before leaving the lane, best first';
     return h('table', { class: 'result', id: 'ranking-table' },
-      h('caption', {}, 'Ranking: mean steps before leaving the lane, best first'),
+      h('caption', {}, caption),
       h('thead', {}, h('tr', {}, head.map((c) => h('th', { scope: 'col' }, c)))), body);
+  }
+
+  // The learnability axis (docs/learnability.md) of a rank job that asked for it: the
+  // predicted learner order beside the planner's rank, with each candidate's effective horizon.
+  function learnabilityTable(result) {
+    const order = result.predicted_learner_order;
+    if (!Array.isArray(order)) return [];
+    const maxK = (result.learnability_config || {}).max_k;
+    const horizon = (k) => (typeof maxK === 'number' && k > maxK ? `> ${maxK}` : `${k ?? '—'}`);
+    const byName = {};
+    (result.ranking || []).forEach((r) => { byName[r.name] = r; });
+    const body = h('tbody', {}, order.map((name, i) => {
+      const r = byName[name] || {};
+      const l = r.learnability || {};
+      const ci = Array.isArray(l.effective_horizon_ci95)
+        ? ` [${horizon(l.effective_horizon_ci95[0])}, ${horizon(l.effective_horizon_ci95[1])}]` : '';
+      const k1 = (l.greedy_fraction || {})['1'];
+      return h('tr', {}, h('td', {}, i + 1), h('th', { scope: 'row' }, name), h('td', {}, r.rank ?? '—'),
+        h('td', {}, `${horizon(l.effective_horizon)}${ci}`), h('td', {}, fixed(k1, 2)),
+        h('td', {}, fixed(l.chance_fraction, 2)), h('td', {}, fixed(l.action_gap, 1)));
+    }));
+    const head = ['Predicted', 'Candidate', 'Planner rank', 'Effective horizon [95 % CI]', 'k = 1', 'Chance', 'Gap / se'];
+    return [h('table', { class: 'result', id: 'learnability-table' },
+      h('caption', {}, 'Learner: can a learner pick this reward up? Predicted learner order, with the effective horizon '
+        + '(smallest lookahead k whose greedy choice the planner judges optimal)'),
+      h('thead', {}, h('tr', {}, head.map((c) => h('th', { scope: 'col' }, c)))), body),
+    h('p', { class: 'muted' }, `Predicted learner order: ${result.learner_order_rule || ''}`)];
   }
 
   function rankPlots(job) {
@@ -866,7 +897,7 @@
     if (job.state === 'succeeded' && result) {
       if (job.kind === 'rank') {
         const easiest = result.ladder ? ' (the ladder\'s easiest level)' : '';
-        parts.push(h('h3', {}, `Result${easiest}`), rankTable(result), ...failedList(result));
+        parts.push(h('h3', {}, `Result${easiest}`), rankTable(result), ...learnabilityTable(result), ...failedList(result));
         parts.push(...ladderSection(job));
         parts.push(...rankPlots(job));
         parts.push(...analysisSection(job, result.analysis));
