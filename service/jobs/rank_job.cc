@@ -145,6 +145,7 @@ class RankKind final : public JobKind {
                         mcts::Rank(candidates, config, ctx.control, baselines::StandardReferences(), executor));
     JobOutput out;
     out.result = mcts::ToJson(report, false);
+    out.sim_steps = report.sim_steps;
     if (LearnabilityWanted(ctx.config) && !ctx.control.Cancelled()) {
       std::vector<learnability::LearnabilityCandidate> learn;
       for (const auto& cand : candidates) learn.push_back({cand.name, cand.reward});
@@ -153,7 +154,6 @@ class RankKind final : public JobKind {
         if (row.contains("learnability")) out.sim_steps += row["learnability"].at("sim_steps").get<std::int64_t>();
       }
     }
-    out.sim_steps = report.sim_steps;
     out.artifacts.push_back({"report.json", "report", "application/json", DumpJson(mcts::ToJson(report, true)), ""});
     out.artifacts.push_back({"ranking.csv", "report", "text/csv", RankingCsv(report), ""});
     AddFirstTrackArtifacts(candidates, config, report, ctx, out);
