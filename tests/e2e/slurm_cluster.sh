@@ -115,6 +115,8 @@ MpiDefault=none
 SwitchType=switch/none
 MailProg=/bin/true
 ReturnToService=2
+# The node's 2 CPUs whatever the machine reports: the array needs two one-CPU tasks at once.
+SlurmdParameters=config_overrides
 KillWait=30
 MinJobAge=600
 NodeName=localhost NodeAddr=127.0.0.1 CPUs=2 State=UNKNOWN
