@@ -35,13 +35,15 @@ fixture_database "$state" "slurm$$"
 script=$src/deploy/slurm/rewardaudit-workers.sbatch
 
 # The reference: the same rank job on the SQLite default, whole in one process; it runs
-# while the Slurm part below waits on its events.
+# while the Slurm part below waits on its events. K and the fixed budget keep each one-episode
+# task long enough (tens of ms) for both array workers to claim some: with the adaptive
+# default one worker finished all 40 tasks before the other's first claim.
 submit_rank() {  # submit_rank API: the paper rewards' rank job; prints its id
   local api=$1 ids
   ids=$(paper_rewards "$api" 5)
   curl -sS --fail-with-body "$api/v1/jobs" -H 'Content-Type: application/json' -d "{
     \"kind\": \"rank\", \"rewards\": [$ids], \"tracks\": {\"seed\": 5, \"count\": 8},
-    \"mcts\": {\"iterations\": 80, \"depth\": 15}, \"env\": {\"max_steps\": 200}}" | json 'd["id"]'
+    \"mcts\": {\"iterations\": 200, \"depth\": 15, \"decision_budget\": \"fixed\"}, \"env\": {\"max_steps\": 300}}" | json 'd["id"]'
 }
 start_server "$work/x.db" sqlite --task-size 0
 SQ=$api
