@@ -36,6 +36,8 @@ void ContinuousDrive::Step(double ddelta) {
   s.x = next.x;
   s.y = next.y;
   s.theta = next.theta;
+  s.cos_theta = std::cos(s.theta);
+  s.sin_theta = std::sin(s.theta);
   const sim::Projection proj = env_.track().Project(s.x, s.y, s.proj_index);
   last_progress_ = proj.s - s.s;
   last_ddelta_ = ddelta;

@@ -211,11 +211,6 @@ int UctPlanner::Decide(const sim::LaneEnv& env) {
   return Commit();
 }
 
-double UctPlanner::Normalized(double value) const {
-  if (!config_.normalize || range_.empty || range_.max <= range_.min) return value;
-  return (value - range_.min) / (range_.max - range_.min);
-}
-
 double UctPlanner::Sqrt2Log(std::int64_t n) const {
   return n < static_cast<std::int64_t>(sqrt_2_log_.size()) ? sqrt_2_log_[static_cast<std::size_t>(n)]
                                                            : std::sqrt(2.0 * std::log(static_cast<double>(n)));
@@ -229,11 +224,18 @@ double UctPlanner::InvSqrt(std::int64_t n) const {
 int UctPlanner::SelectChild(const Node& parent) const {
   // 2·c·sqrt(2 ln N / n) = 2·c·sqrt(2 ln N) · 1/sqrt(n)
   const double scale = 2.0 * config_.c * Sqrt2Log(parent.visits);
+  // `normalize` maps a mean to (mean − min) / (max − min) of the tree's values, as one
+  // multiplication per child (the division per child and level was a third of selection).
+  double low = 0, inv_width = 1;
+  if (config_.normalize && !range_.empty && range_.max > range_.min) {
+    low = range_.min;
+    inv_width = 1.0 / (range_.max - range_.min);
+  }
   int best = kNoNode;
   double best_score = -INFINITY;
   for (int child_index : parent.children) {
     const Node& child = tree_.node(child_index);
-    const double score = Normalized(child.MeanValue()) + scale * InvSqrt(child.visits);
+    const double score = (child.MeanValue() - low) * inv_width + scale * InvSqrt(child.visits);
     if (score > best_score) {
       best_score = score;
       best = child_index;

@@ -106,7 +106,6 @@ class UctPlanner {
   int GreedyAction(reward::StepVars& vars);
   // Σ γ^h r_h over batch_rewards_[first, first + count).
   double DiscountedReturn(int first, int count) const;
-  double Normalized(double value) const;
   void PrepareRoot(const sim::EnvState& state);
   // The adaptive per-decision budget: whether the search may end after `done` of
   // `budget` iterations (docs/mcts.md, "Per-decision budgets").

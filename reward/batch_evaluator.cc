@@ -1,8 +1,10 @@
 #include "reward/batch_evaluator.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 
+#include "reward/dsl_trig.h"
 #include "reward/evaluator.h"
 #include "reward/limits.h"
 
@@ -10,6 +12,14 @@ namespace ra::reward {
 namespace {
 
 using Lanes = double[kBatchLanes];
+
+// Whether every lane is where the DSL's cos and sin are the polynomial (reward/dsl_trig.h):
+// the branch-free loop then gives each lane the bits of Ops<double>.
+bool AllSmall(const double* a, int m) {
+  bool small = true;
+  for (int l = 0; l < m; ++l) small &= std::abs(a[l]) <= kTrigPolyLimit;
+  return small;
+}
 
 // One instruction over m lanes. The common operations get their own loops (which the
 // compiler vectorises: plain IEEE operations, identical per lane); the rest go through
@@ -46,10 +56,18 @@ void Apply(const Instr& in, Lanes* frame, int m, double eps) {
       for (int l = 0; l < m; ++l) dst[l] = a[l] != 0 ? b[l] : c[l];
       return;
     case Op::kCos:
-      for (int l = 0; l < m; ++l) dst[l] = O::Cos(a[l]);
+      if (AllSmall(a, m)) {
+        for (int l = 0; l < m; ++l) dst[l] = PolyCos(a[l]);
+      } else {
+        for (int l = 0; l < m; ++l) dst[l] = O::Cos(a[l]);
+      }
       return;
     case Op::kSin:
-      for (int l = 0; l < m; ++l) dst[l] = O::Sin(a[l]);
+      if (AllSmall(a, m)) {
+        for (int l = 0; l < m; ++l) dst[l] = PolySin(a[l]);
+      } else {
+        for (int l = 0; l < m; ++l) dst[l] = O::Sin(a[l]);
+      }
       return;
     default: {
       // Operands are read before the lane's result is written, as in Execute.

@@ -12,6 +12,7 @@
 
 #include <cmath>
 
+#include "reward/dsl_trig.h"
 #include "reward/dual.h"
 #include "reward/interval.h"
 
@@ -54,8 +55,8 @@ struct Ops<double> : PointLogic<double, Ops<double>> {
   static double Sqrt(double a) { return std::sqrt(a); }
   static double Exp(double a) { return std::exp(a); }
   static double Log(double a) { return std::log(a); }
-  static double Sin(double a) { return std::sin(a); }
-  static double Cos(double a) { return std::cos(a); }
+  static double Sin(double a) { return DslSin(a); }
+  static double Cos(double a) { return DslCos(a); }
   static double Tan(double a) { return std::tan(a); }
   static double Tanh(double a) { return std::tanh(a); }
   static double Atan(double a) { return std::atan(a); }
@@ -92,8 +93,8 @@ struct Ops<Dual<N>> : PointLogic<Dual<N>, Ops<Dual<N>>> {
     return Chain(e, e, a);
   }
   static D Log(const D& a) { return Chain(std::log(a.v), 1.0 / a.v, a); }
-  static D Sin(const D& a) { return Chain(std::sin(a.v), std::cos(a.v), a); }
-  static D Cos(const D& a) { return Chain(std::cos(a.v), -std::sin(a.v), a); }
+  static D Sin(const D& a) { return Chain(DslSin(a.v), DslCos(a.v), a); }
+  static D Cos(const D& a) { return Chain(DslCos(a.v), -DslSin(a.v), a); }
   static D Tan(const D& a) {
     const double t = std::tan(a.v);
     return Chain(t, 1 + t * t, a);

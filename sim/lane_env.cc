@@ -41,6 +41,8 @@ Observation LaneEnv::Reset() {
   state_.x = p0.x - std::sin(p0.theta) * start.offset;
   state_.y = p0.y + std::cos(p0.theta) * start.offset;
   state_.theta = p0.theta + start.heading;
+  state_.cos_theta = std::cos(state_.theta);
+  state_.sin_theta = std::sin(state_.theta);
   const Projection proj = track_->Project(state_.x, state_.y, 0);
   state_.s = proj.s;
   state_.d = proj.d;
@@ -70,6 +72,10 @@ const LaneEnv::SlipEntry& LaneEnv::Slip(double delta) {
   const BicycleArc<double> arc = ArcFromSlip(e.sin_beta, params);
   e.half_turn = arc.half_turn;
   e.chord = arc.chord;
+  e.cos_chord = std::cos(e.beta + arc.half_turn);
+  e.sin_chord = std::sin(e.beta + arc.half_turn);
+  e.cos_turn = std::cos(2.0 * arc.half_turn);
+  e.sin_turn = std::sin(2.0 * arc.half_turn);
   return e;
 }
 
@@ -88,11 +94,16 @@ std::pair<double, double> LaneEnv::Transition(int action) {
     s.sin_beta = slip.sin_beta;
     s.cos_beta = slip.cos_beta;
   }
-  const BicycleState<double> next =
-      BicycleStepAlongArc(BicycleState<double>{s.x, s.y, s.theta}, s.beta, BicycleArc<double>{slip.half_turn, slip.chord});
-  s.x = next.x;
-  s.y = next.y;
-  s.theta = next.theta;
+  // The exact-arc step of bicycle.h (BicycleStepAlongArc), with the chord's direction
+  // θ + β + ω·dt/2 and the new heading θ + ω·dt turned by angle addition from the carried
+  // cos θ, sin θ: one rounding per step instead of libm's sincos (the heading's drift is
+  // ~1e-15 rad over an episode; tests/sim compare against the closed form).
+  const double c = s.cos_theta, sn = s.sin_theta;
+  s.x += slip.chord * (c * slip.cos_chord - sn * slip.sin_chord);
+  s.y += slip.chord * (sn * slip.cos_chord + c * slip.sin_chord);
+  s.theta += 2.0 * slip.half_turn;
+  s.cos_theta = c * slip.cos_turn - sn * slip.sin_turn;
+  s.sin_theta = sn * slip.cos_turn + c * slip.sin_turn;
   const Projection proj = track_->Project(s.x, s.y, s.proj_index);
   const double progress = proj.s - s.s;
   s.s = proj.s;
@@ -109,7 +120,7 @@ std::pair<double, double> LaneEnv::Transition(int action) {
 void LaneEnv::FillLookahead(double* out) const {
   // Angles in the vehicle frame need no wrapping: atan2 already lands in (-π, π]. The
   // points are gathered first so the eight atan2s run as one vectorised loop.
-  const double c = std::cos(state_.theta), sn = std::sin(state_.theta);
+  const double c = state_.cos_theta, sn = state_.sin_theta;
   double fwd[8], left[8];
   for (int k = 0; k < 8; ++k) {
     const TrackPoint p = track_->At(state_.s + (k + 1) * config_.lookahead);

@@ -28,6 +28,11 @@ struct EnvState {
   double x = 0;          // centre of mass, m
   double y = 0;          // m
   double theta = 0;      // heading, rad (continuous)
+  // cos θ and sin θ, carried from step to step by rotation (each step turns the heading
+  // by an angle fixed by δ, so its sine and cosine are cached with δ's slip): a planner
+  // step then needs no sincos (docs/environment.md, "Speed"). Whoever sets θ sets these.
+  double cos_theta = 1;
+  double sin_theta = 0;
   double delta = 0;      // steering angle, rad
   double s = 0;          // arc length of the projection, m
   double d = 0;          // signed lateral offset, m
@@ -108,6 +113,8 @@ class LaneEnv {
   struct SlipEntry {
     std::uint64_t key = kEmptySlip;  // δ's bits (so +0 and −0 are distinct keys)
     double beta = 0, sin_beta = 0, cos_beta = 1, half_turn = 0, chord = 0;
+    // The chord's direction relative to θ (β + ω·dt/2) and the step's turn (ω·dt).
+    double cos_chord = 1, sin_chord = 0, cos_turn = 1, sin_turn = 0;
   };
   static constexpr std::size_t kSlipCacheSize = 64;
   const SlipEntry& Slip(double delta);

@@ -90,27 +90,44 @@ Track Track::FromPoints(std::vector<TrackPoint> points, double spacing, StartSta
   t.spacing_ = spacing;
   t.points_ = std::move(points);
   t.start_ = start;
+  t.segments_.reserve(t.points_.size() - 1);
+  for (std::size_t i = 0; i + 1 < t.points_.size(); ++i) {
+    const TrackPoint& a = t.points_[i];
+    const TrackPoint& b = t.points_[i + 1];
+    const double ex = b.x - a.x, ey = b.y - a.y;
+    t.segments_.push_back({a.x, a.y, ex, ey, 1.0 / (ex * ex + ey * ey), 1.0 / std::sqrt(ex * ex + ey * ey)});
+  }
   return t;
 }
 
+double Track::ParamOn(int i, double x, double y) const {
+  const Segment& g = segments_[static_cast<std::size_t>(i)];
+  return ((x - g.ax) * g.ex + (y - g.ay) * g.ey) * g.inv_len2;
+}
+
 Track::Foot Track::FootOn(int i, double x, double y) const {
-  const TrackPoint& a = points_[static_cast<std::size_t>(i)];
-  const TrackPoint& b = points_[static_cast<std::size_t>(i + 1)];
-  const double ex = b.x - a.x, ey = b.y - a.y;
-  const double px = x - a.x, py = y - a.y;
-  const double t = std::clamp((px * ex + py * ey) / (ex * ex + ey * ey), 0.0, 1.0);
-  const double fx = px - t * ex, fy = py - t * ey;  // from foot point to query
-  const double side = ex * py - ey * px;  // > 0 when the query is left of the segment
-  return {t, fx * fx + fy * fy, side};
+  const Segment& g = segments_[static_cast<std::size_t>(i)];
+  const double px = x - g.ax, py = y - g.ay;
+  const double side = g.ex * py - g.ey * px;  // > 0 when the query is left of the segment
+  const double u = (px * g.ex + py * g.ey) * g.inv_len2;
+  if (u >= 0 && u <= 1) {
+    // A foot inside the segment: the distance is the cross product over the length, so
+    // the usual step needs no square root.
+    const double d = side * g.inv_len;
+    return {u, d * d, d};
+  }
+  const double t = std::clamp(u, 0.0, 1.0);
+  const double fx = px - t * g.ex, fy = py - t * g.ey;  // from foot point to query
+  const double dist2 = fx * fx + fy * fy;
+  const double dist = std::sqrt(dist2);
+  return {t, dist2, side >= 0 ? dist : -dist};
 }
 
 Projection Track::FromFoot(int i, const Foot& f) const {
   const TrackPoint& a = points_[static_cast<std::size_t>(i)];
   const TrackPoint& b = points_[static_cast<std::size_t>(i + 1)];
-  const double dist = std::sqrt(f.dist2);
   const double t = f.t;
-  return {i, (i + t) * spacing_, f.side >= 0 ? dist : -dist, a.theta + t * (b.theta - a.theta),
-          a.kappa + t * (b.kappa - a.kappa)};
+  return {i, (i + t) * spacing_, f.d, a.theta + t * (b.theta - a.theta), a.kappa + t * (b.kappa - a.kappa)};
 }
 
 Projection Track::OnSegment(int i, double x, double y) const { return FromFoot(i, FootOn(i, x, y)); }
@@ -118,12 +135,7 @@ Projection Track::OnSegment(int i, double x, double y) const { return FromFoot(i
 Projection Track::Project(double x, double y, int hint) const {
   const int last = size() - 2;
   int i = std::clamp(hint, 0, last);
-  auto param = [&](int k) {
-    const TrackPoint& a = points_[static_cast<std::size_t>(k)];
-    const TrackPoint& b = points_[static_cast<std::size_t>(k + 1)];
-    const double ex = b.x - a.x, ey = b.y - a.y;
-    return ((x - a.x) * ex + (y - a.y) * ey) / (ex * ex + ey * ey);
-  };
+  auto param = [&](int k) { return ParamOn(k, x, y); };
   const double t = param(i);
   if (t > 1) {
     // Walk forward until the foot lies on the segment, or on the vertex between two
@@ -144,8 +156,8 @@ Projection Track::Project(double x, double y, int hint) const {
   }
   // On the inside of a bend the query can project onto two neighbouring segments; keep
   // the nearer foot point, as the global search would. A neighbour is rejected on its
-  // squared distance (sqrt is monotone, so dist² ≥ best² implies |d| ≥ |best.d|): the
-  // usual case then costs no square root; otherwise |d| decides exactly as before.
+  // squared distance (dist² ≥ best² implies |d| ≥ |best.d|), which FootOn gives without
+  // a square root unless the foot is a vertex; otherwise |d| decides.
   const Foot first = FootOn(i, x, y);
   Projection best = FromFoot(i, first);
   double best_dist2 = first.dist2;

@@ -77,19 +77,32 @@ class Track {
 
  private:
   // The foot point on segment i: its parameter, squared distance and side (the cheap
-  // part of OnSegment; FromFoot adds the square root and the interpolated fields).
+  // part of OnSegment; FromFoot adds the interpolated fields).
   struct Foot {
     double t;      // in [0, 1] along the segment
     double dist2;  // squared distance from the foot to the query, m²
-    double side;   // > 0 when the query is left of the segment
+    double d;      // signed distance, m (> 0 when the query is left of the segment)
   };
   Foot FootOn(int i, double x, double y) const;
+  // The parameter of (x, y)'s foot on segment i's line (0 at its start, 1 at its end).
+  double ParamOn(int i, double x, double y) const;
   Projection FromFoot(int i, const Foot& f) const;
   Projection OnSegment(int i, double x, double y) const;
+
+  // What projecting onto segment [i, i+1] needs, precomputed: a planner step projects
+  // about four times (the walk and both neighbours), and the division by the segment's
+  // squared length was most of the projection's cost (docs/environment.md, "Speed").
+  struct Segment {
+    double ax, ay;    // start point, m
+    double ex, ey;    // start to end, m
+    double inv_len2;  // 1 / (ex² + ey²), 1/m²
+    double inv_len;   // 1 / sqrt(ex² + ey²), 1/m
+  };
 
   std::uint64_t seed_ = 0;
   double spacing_ = 0.5;
   std::vector<TrackPoint> points_;
+  std::vector<Segment> segments_;
   StartState start_{};
 };
 

@@ -27,8 +27,15 @@ struct Ops<solvers::Jet<N>> : PointLogic<solvers::Jet<N>, Ops<solvers::Jet<N>>> 
   static J Sqrt(const J& a) { return solvers::sqrt(a); }
   static J Exp(const J& a) { return solvers::exp(a); }
   static J Log(const J& a) { return solvers::log(a); }
-  static J Sin(const J& a) { return solvers::sin(a); }
-  static J Cos(const J& a) { return solvers::cos(a); }
+  // The DSL's own cos and sin (reward/dsl_trig.h), so a reward's value is the simulator's.
+  static J Sin(const J& a) {
+    const double s = DslSin(a.v);
+    return solvers::Chain(a, s, DslCos(a.v), -s);
+  }
+  static J Cos(const J& a) {
+    const double c = DslCos(a.v);
+    return solvers::Chain(a, c, -DslSin(a.v), -c);
+  }
   static J Tan(const J& a) { return solvers::tan(a); }
   static J Tanh(const J& a) { return solvers::tanh(a); }
   static J Atan(const J& a) { return solvers::atan(a); }

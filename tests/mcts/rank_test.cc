@@ -192,6 +192,7 @@ TEST(Rank, CancelMidSearchEndsWithinHalfASecond) {
   RankConfig c = SmallConfig(4);
   c.env.max_steps = 1000;
   c.mcts.iterations = kMaxIterations;
+  c.mcts.decision_budget = DecisionBudget::kFixed;  // adaptive decisions end in milliseconds
   c.references = false;
   std::atomic<bool> cancel{false};
   RunControl control;

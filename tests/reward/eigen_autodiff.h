@@ -34,8 +34,8 @@ struct Ops<EigenAD<N>> : PointLogic<EigenAD<N>, Ops<EigenAD<N>>> {
   static AD Sqrt(const AD& a) { return Eigen::sqrt(a); }
   static AD Exp(const AD& a) { return Eigen::exp(a); }
   static AD Log(const AD& a) { return Eigen::log(a); }
-  static AD Sin(const AD& a) { return Eigen::sin(a); }
-  static AD Cos(const AD& a) { return Eigen::cos(a); }
+  static AD Sin(const AD& a) { return AD(DslSin(a.value()), Vec(a.derivatives() * DslCos(a.value()))); }
+  static AD Cos(const AD& a) { return AD(DslCos(a.value()), Vec(a.derivatives() * -DslSin(a.value()))); }
   static AD Tan(const AD& a) { return Eigen::tan(a); }
   static AD Tanh(const AD& a) { return Eigen::tanh(a); }
   static AD Atan(const AD& a) {
