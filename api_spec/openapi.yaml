@@ -225,7 +225,7 @@ components:
         rules: {$ref: '#/components/schemas/GateRules'}
         rewards:
           type: array
-          description: Stored reward ids or inline specs. rank 1..16, train 1, tune 1, study 2..16, compare 2..16, mpc 0..16 (the first is the objective of mpc.objective "reward").
+          description: Stored reward ids or inline specs. rank 1..16, train 1, tune 1, study 2..16 (the predictive-validity study 2..64), compare 2..16, mpc 0..16 (the first is the objective of mpc.objective "reward").
           items:
             oneOf:
               - {type: string}
@@ -237,7 +237,11 @@ components:
         dqn: {$ref: '#/components/schemas/DqnConfig', description: "train: DQN config (docs/dqn.md)."}
         mpc: {$ref: '#/components/schemas/MpcConfig', description: "mpc: mode, horizon, objective, weights, solver options (docs/references.md, docs/config.md)."}
         tune: {type: object, description: "tune: budget, algorithm (bobyqa | direct-l)."}
-        study: {$ref: '#/components/schemas/StudyConfig', description: "study: the ranking-agreement study across difficulty ladders (docs/config.md StudyConfig); the only key of a study job besides rewards."}
+        study:
+          description: "study: the ranking-agreement study across difficulty ladders (StudyConfig), or with kind \"predictive-validity\" the predictive-validity study (PredictiveStudyConfig; docs/config.md, docs/learnability.md); the only key of a study job besides rewards."
+          oneOf:
+            - {$ref: '#/components/schemas/StudyConfig'}
+            - {$ref: '#/components/schemas/PredictiveStudyConfig'}
         compare: {$ref: '#/components/schemas/CompareJobOptions'}
         analysis: {type: boolean, default: true, description: "rank: with two candidates or more, also compare them (docs/analysis.md) into result.analysis and the distance.svg artifact; false skips it (and is then part of the config)."}
         learnability: {type: boolean, default: false, description: "rank (with or without a ladder): also measure each ranked candidate's learnability (docs/learnability.md) into its row's learnability and the result's predicted_learner_order, learner_order_rule and learnability_config, as rank --learnability does; true is then part of the config."}
@@ -279,7 +283,7 @@ components:
         pinned: {type: boolean, description: "Kept by retention (GC and DELETE refuse it) until unpinned: POST and DELETE /v1/jobs/{id}/pin."}
         config: {type: object, description: The normalised config (absent in listings).}
         result:
-          description: "rank: a RankResult (ranking, failed, references, adaptive, config, wall_s, candidate_cpu_s, sim_steps, ladder); train: reward, training, evaluation, model; mpc: tracks; tune: best, trace, …; gate: verdict, reasons, rules, candidate, baseline, ranking, config; study: the study's results.json (config, speed_ladder, budget_ladder, rollouts, compute); compare: a CompareResult (absent in listings)."
+          description: "rank: a RankResult (ranking, failed, references, adaptive, config, wall_s, candidate_cpu_s, sim_steps, ladder); train: reward, training, evaluation, model; mpc: tracks; tune: best, trace, …; gate: verdict, reasons, rules, candidate, baseline, ranking, config; study: the study's results.json (the ladder study: config, speed_ladder, budget_ladder, rollouts, compute; the predictive-validity study: study, config, rewards, raw, columns, learner_order_rule); compare: a CompareResult (absent in listings)."
           anyOf:
             - {$ref: '#/components/schemas/RankResult'}
             - {$ref: '#/components/schemas/CompareResult'}
@@ -493,6 +497,50 @@ components:
         iterations: {type: integer, minimum: 1, maximum: 20000, default: 200}
         max_steps: {type: integer, minimum: 1, maximum: 10000, default: 1000}
         bootstrap: {type: integer, minimum: 100, maximum: 100000, default: 1000}
+    PredictiveStudyConfig:
+      type: object
+      additionalProperties: false
+      required: [kind]
+      description: |
+        study with kind "predictive-validity": how well the planner, the learnability axis, the
+        combined rule and a training probe predict trained DQN agents
+        (experiments/predictive_validity/predictive_study.h, docs/learnability.md). Errors name
+        `study.<field>`. Generated from experiments/predictive_validity/predictive_config.cc
+        (docs/config.md).
+      properties:
+        kind: {type: string, enum: [predictive-validity]}
+        speeds: {type: array, minItems: 2, maxItems: 8, items: {type: number}, default: [10.0, 30.0, 50.0]}
+        tracks: {$ref: '#/components/schemas/Tracks'}
+        dqn_steps: {type: integer, minimum: 2000, maximum: 5000000, default: 40000}
+        train_seeds: {type: integer, minimum: 1, maximum: 20, default: 3}
+        probe_fraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.05}
+        paper_agent: {type: boolean, default: true}
+        paper_speed: {type: number, exclusiveMinimum: 0, maximum: 100, default: 10.0}
+        paper_frame_stack: {type: integer, minimum: 1, maximum: 8, default: 4}
+        iterations: {type: integer, minimum: 1, maximum: 20000, default: 200}
+        depth: {type: integer, minimum: 1, maximum: 1000, default: 30}
+        gamma: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.99}
+        rollout: {type: string, enum: [random, hold, pure_pursuit, greedy], default: random}
+        learnability: {$ref: '#/components/schemas/LearnabilityConfig'}
+        max_steps: {type: integer, minimum: 1, maximum: 10000, default: 1000}
+        bootstrap: {type: integer, minimum: 100, maximum: 100000, default: 1000}
+    LearnabilityConfig:
+      type: object
+      additionalProperties: false
+      description: |
+        The learnability measurement (learnability/learnability_config.h, docs/learnability.md).
+        Generated from learnability/learnability_config.cc.
+      properties:
+        tracks: {type: integer, minimum: 1, maximum: 100, default: 10}
+        planner_states: {type: integer, minimum: 0, maximum: 64, default: 8}
+        random_states: {type: integer, minimum: 0, maximum: 64, default: 8}
+        prefix_steps: {type: integer, minimum: 1, maximum: 1000, default: 64}
+        rollouts: {type: integer, minimum: 2, maximum: 64, default: 8}
+        max_k: {type: integer, minimum: 1, maximum: 8, default: 4}
+        threshold: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.95}
+        optimal_z: {type: number, minimum: 0, maximum: 10, default: 1.96}
+        seed: {type: integer, default: 0}
+        bootstrap_resamples: {type: integer, minimum: 1, maximum: 100000, default: 1000}
     RankRow:
       type: object
       required: [name, mean_steps, ci95, median_steps, success_rate, mean_abs_d, episodes, sim_steps]
@@ -918,7 +966,7 @@ paths:
           content:
             application/json:
               schema: {$ref: '#/components/schemas/Limits'}
-              example: {jobs: {tracks_count: 1000, rewards_per_job: 16, mcts_iterations: 20000, mcts_depth: 1000, env_max_steps: 10000, dqn_steps: 2000000, tune_budget: 500, sim_steps_per_job: 5.0e10, train_work_per_job: 2.0e12, study_work_per_job: 1.0e14, track_points: 4000000, replay_bytes: 1073741824, artifact_bytes: 268435456}, http: {max_body_bytes: 1048576, max_head_bytes: 16384, max_headers: 100, head_timeout_s: 5, body_timeout_s: 30, max_connections: 4096, max_client_connections: 256, max_json_depth: 64}, queue: {max_queued: 100, max_wait_s: 60}}
+              example: {jobs: {tracks_count: 1000, rewards_per_job: 16, study_rewards_per_job: 64, mcts_iterations: 20000, mcts_depth: 1000, env_max_steps: 10000, dqn_steps: 2000000, tune_budget: 500, sim_steps_per_job: 5.0e10, train_work_per_job: 2.0e12, study_work_per_job: 1.0e14, track_points: 4000000, replay_bytes: 1073741824, artifact_bytes: 268435456}, http: {max_body_bytes: 1048576, max_head_bytes: 16384, max_headers: 100, head_timeout_s: 5, body_timeout_s: 30, max_connections: 4096, max_client_connections: 256, max_json_depth: 64}, queue: {max_queued: 100, max_wait_s: 60}}
   /v1/workers:
     get:
       operationId: listWorkers

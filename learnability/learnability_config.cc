@@ -1,5 +1,7 @@
 #include "learnability/learnability_config.h"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace ra::learnability {
@@ -44,6 +46,53 @@ nlohmann::json ToJson(const LearnabilityConfig& c) {
           {"optimal_z", c.optimal_z},
           {"seed", c.seed},
           {"bootstrap_resamples", c.bootstrap_resamples}};
+}
+
+const config::Table<LearnabilityConfig>& LearnabilityConfigFields() {
+  using C = LearnabilityConfig;
+  using config::In;
+  static const config::Table<C> table = {
+      config::Integer("tracks", &C::tracks, "", In(1, kMaxTracks), "the ranking's first tracks measured"),
+      config::Integer("planner_states", &C::planner_states, "", In(0, kMaxStatesPerSource),
+                      "states per track sampled from the planner's episode prefix"),
+      config::Integer("random_states", &C::random_states, "", In(0, kMaxStatesPerSource),
+                      "states per track sampled from a uniformly random walk"),
+      config::Integer("prefix_steps", &C::prefix_steps, "steps", In(1, 1000), "length of both prefixes"),
+      config::Integer("rollouts", &C::rollouts, "", In(2, kMaxRollouts), "random rollouts per lookahead leaf"),
+      config::Integer("max_k", &C::max_k, "steps", In(1, kMaxLookahead), "deepest lookahead (depths 1, 2, 4, …)"),
+      config::Number("threshold", &C::threshold, "", config::InLoOpen(0, 1),
+                     "share of states the effective horizon must solve"),
+      config::Number("optimal_z", &C::optimal_z, "", In(0, 10),
+                     "standard errors within which an action counts as optimal"),
+      config::Integer("seed", &C::seed, "", config::NoBounds(), "mixed with each track seed and state index"),
+      config::Integer("bootstrap_resamples", &C::bootstrap_resamples, "", In(1, 100000),
+                      "track resamples of the effective horizon's interval"),
+  };
+  return table;
+}
+
+Result<LearnabilityConfig> LearnabilityConfigFromJson(const nlohmann::json& j, const LearnabilityConfig& base) {
+  if (!j.is_object()) return FieldError("", "must be a JSON object (LearnabilityConfig)");
+  RA_ASSIGN_OR_RETURN(LearnabilityConfig c, config::FromJson(LearnabilityConfigFields(), j, "", base));
+  RA_TRY(config::ValidateFields(LearnabilityConfigFields(), c, ""));
+  RA_TRY(c.Validate());
+  return c;
+}
+
+double LearnabilitySimSteps(const LearnabilityConfig& c, int iterations, int depth, int ranking_tracks) {
+  const double tracks = std::max(1, std::min(c.tracks, ranking_tracks));
+  const double search = static_cast<double>(iterations) * (depth + 1);
+  // Per track: the planner's prefix (one search a step), the random walk, one judging
+  // search per random state (state_sample.cc).
+  const double sampling = c.prefix_steps * (search + 1) + c.prefix_steps + c.random_states * search;
+  // Per state and depth k: 3 + 9 + … + 3^k expansion steps, and m rollouts of H − k steps
+  // from each of the 3^k leaves (lookahead.cc).
+  double lookahead = 0;
+  for (int k : c.Depths()) {
+    const double leaves = std::pow(3.0, k);
+    lookahead += 1.5 * (leaves - 1) + leaves * c.rollouts * std::max(0, depth - k);
+  }
+  return tracks * (sampling + (c.planner_states + c.random_states) * lookahead);
 }
 
 }  // namespace ra::learnability

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/config_fields.h"
 #include "common/error.h"
 
 namespace ra::learnability {
@@ -37,5 +38,17 @@ struct LearnabilityConfig {
 };
 
 nlohmann::json ToJson(const LearnabilityConfig& config);
+
+// The config as a job field (a predictive-validity study's "learnability",
+// docs/learnability.md): every field but `threads` (the worker's). Absent keys keep
+// `base`; unknown keys, bad values and Validate's failures are errors naming the field.
+const config::Table<LearnabilityConfig>& LearnabilityConfigFields();
+Result<LearnabilityConfig> LearnabilityConfigFromJson(const nlohmann::json& j, const LearnabilityConfig& base = {});
+
+// Simulator steps Measure spends at most on one reward (`ranking_tracks` as Measure's;
+// every search at its full budget, every rollout to its horizon): what a job's work caps
+// count for the measurement.
+double LearnabilitySimSteps(const LearnabilityConfig& config, int mcts_iterations, int mcts_depth,
+                            int ranking_tracks);
 
 }  // namespace ra::learnability

@@ -17,6 +17,7 @@ namespace ra::service {
 struct JobLimits {
   int max_tracks = 1000;                  // tracks.count per job
   int max_rewards = 16;                   // reward candidates per job
+  int max_study_rewards = 64;             // rewards of a study job (the reward suite has 36)
   int max_iterations = 20000;             // mcts.iterations per decision
   int max_rollout_depth = 1000;           // mcts.depth, steps
   int max_episode_steps = 10000;          // env.max_steps

@@ -26,7 +26,8 @@ sim::EnvConfig LevelEnv(const PredictiveArgs& a, double speed) {
 }
 
 // The reward's planner episodes at one level: its own ranking, so its CPU time is its own.
-Status MeasurePlanner(const PredictiveArgs& a, const StudyReward& reward, double speed, RewardLevel& out) {
+Status MeasurePlanner(const PredictiveArgs& a, const StudyReward& reward, double speed,
+                      const PredictiveExecutors& executors, RewardLevel& out) {
   mcts::RankConfig rc;
   rc.env = LevelEnv(a, speed);
   rc.mcts = PinnedPlanner(a);
@@ -34,7 +35,10 @@ Status MeasurePlanner(const PredictiveArgs& a, const StudyReward& reward, double
   rc.tracks = a.tracks;
   rc.threads = a.threads;
   rc.references = false;
-  RA_ASSIGN_OR_RETURN(mcts::RankReport report, mcts::Rank({{reward.name, reward.reward}}, rc));
+  RunControl control;
+  control.cancel = executors.cancel;
+  RA_ASSIGN_OR_RETURN(mcts::RankReport report,
+                      mcts::Rank({{reward.name, reward.reward}}, rc, control, {}, executors.episodes));
   if (report.ranking.size() != 1) {
     return MakeError(ErrorKind::kInvalidArgument, "non_finite_reward",
                      reward.name + " is not finite under the planner (rank it for details)");
@@ -73,13 +77,12 @@ Result<dqn::DqnConfig> AgentConfig(const PredictiveArgs& a, double speed, bool p
   return v.config;
 }
 
-Status TrainAgents(const PredictiveArgs& a, const std::vector<StudyReward>& rewards, const ProgressFor& progress,
-                   PredictiveRaw& raw) {
-  std::vector<TrainingUnit> units;
-  std::vector<Unit> where;
+// Every agent of the study and where its outcome goes, in training order.
+Status BuildUnits(const PredictiveArgs& a, std::size_t rewards, std::vector<TrainingUnit>& units,
+                  std::vector<Unit>& where) {
   const auto add = [&](std::size_t l, bool paper) -> Status {
     RA_ASSIGN_OR_RETURN(dqn::DqnConfig config, AgentConfig(a, a.speeds[l], paper));
-    for (std::size_t r = 0; r < rewards.size(); ++r) {
+    for (std::size_t r = 0; r < rewards; ++r) {
       for (int s = 0; s < a.train_seeds; ++s) {
         TrainingUnit u{static_cast<int>(r), config, a.seed0, a.tracks};
         u.config.seed = static_cast<std::uint64_t>(s);
@@ -95,13 +98,28 @@ Status TrainAgents(const PredictiveArgs& a, const std::vector<StudyReward>& rewa
     const auto paper = std::find(a.speeds.begin(), a.speeds.end(), a.paper_speed);
     RA_TRY(add(static_cast<std::size_t>(paper - a.speeds.begin()), true));
   }
+  return {};
+}
+
+Status TrainAgents(const PredictiveArgs& a, const std::vector<StudyReward>& rewards, const ProgressFor& progress,
+                   const PredictiveExecutors& executors, PredictiveRaw& raw) {
+  std::vector<TrainingUnit> units;
+  std::vector<Unit> where;
+  RA_TRY(BuildUnits(a, rewards.size(), units, where));
   auto bar = Progress(progress, fmt::format("DQN: training {} agents", units.size()));
   std::atomic<int> done{0};
   const auto units_done = [&](int n) {
     const int now = done.fetch_add(n) + n;
     if (bar) bar(static_cast<double>(now) / static_cast<double>(units.size()));
   };
-  RA_ASSIGN_OR_RETURN(auto agents, RunTrainingUnitsHere(rewards, units, a.threads, units_done));
+  RunControl control;
+  control.cancel = executors.cancel;
+  RA_ASSIGN_OR_RETURN(auto agents, executors.trainings
+                                       ? executors.trainings(units, units_done)
+                                       : RunTrainingUnitsHere(rewards, units, a.threads, units_done, control));
+  if (agents.size() != units.size()) {
+    return MakeError(ErrorKind::kInternal, "bad_trainings", "the executor returned a different number of agents");
+  }
   for (std::size_t i = 0; i < units.size(); ++i) {
     const TrainedAgent& agent = agents[i];
     RewardLevel& rl = raw.levels[where[i].level][where[i].reward];
@@ -193,8 +211,16 @@ std::int64_t ProbeStep(const PredictiveArgs& a) {
   return std::max(kProbeGrain, raw / kProbeGrain * kProbeGrain);
 }
 
+Result<std::vector<TrainingUnit>> PredictiveTrainingUnits(const PredictiveArgs& a, int rewards) {
+  std::vector<TrainingUnit> units;
+  std::vector<Unit> where;
+  RA_TRY(BuildUnits(a, static_cast<std::size_t>(rewards), units, where));
+  return units;
+}
+
 Result<PredictiveRaw> RunPredictiveStudy(const PredictiveArgs& a, const std::vector<StudyReward>& rewards,
-                                         const ProgressFor& progress, const PredictiveRaw* agents) {
+                                         const ProgressFor& progress, const PredictiveRaw* agents,
+                                         const PredictiveExecutors& executors) {
   RA_TRY(ValidatePredictive(a));
   PredictiveRaw raw;
   raw.args = a;
@@ -204,7 +230,11 @@ Result<PredictiveRaw> RunPredictiveStudy(const PredictiveArgs& a, const std::vec
   for (std::size_t l = 0; l < a.speeds.size(); ++l) {
     for (std::size_t r = 0; r < rewards.size(); ++r) {
       RewardLevel& rl = raw.levels[l][r];
-      RA_TRY(MeasurePlanner(a, rewards[r], a.speeds[l], rl));
+      RA_TRY(MeasurePlanner(a, rewards[r], a.speeds[l], executors, rl));
+      // The measurement runs here, not as tasks: stop between rewards when cancelled.
+      if (executors.cancel != nullptr && executors.cancel->load()) {
+        return MakeError(ErrorKind::kCancelled, "cancelled", "cancelled");
+      }
       RA_TRY(MeasureLearnability(a, rewards[r], a.speeds[l], rl));
       raw.total_cpu_s += rl.planner_cpu_s + rl.learnability_cpu_s;
       if (bar) bar(static_cast<double>(l * rewards.size() + r + 1) / static_cast<double>(a.speeds.size() * rewards.size()));
@@ -214,7 +244,7 @@ Result<PredictiveRaw> RunPredictiveStudy(const PredictiveArgs& a, const std::vec
   if (agents != nullptr) {
     RA_TRY(CopyAgents(a, *agents, raw));
   } else {
-    RA_TRY(TrainAgents(a, rewards, progress, raw));
+    RA_TRY(TrainAgents(a, rewards, progress, executors, raw));
   }
   return raw;
 }

@@ -12,6 +12,7 @@
 // results.json and results.md, predictive_plots.cc the scatter plots.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -19,9 +20,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/config_fields.h"
 #include "common/error.h"
 #include "experiments/predictive_validity/rank_correlation.h"
 #include "experiments/ranking_agreement/study.h"
+#include "experiments/ranking_agreement/training_tasks.h"
+#include "mcts/episode_tasks.h"
 #include "learnability/learnability_config.h"
 #include "mcts/mcts_config.h"
 
@@ -61,6 +65,15 @@ struct PredictiveArgs {
 // kInvalidArgument naming the field.
 Status ValidatePredictive(const PredictiveArgs& args);
 
+// The study as a `study` job's config ("kind": "predictive-validity", docs/config.md
+// PredictiveStudyConfig): the CLI's flags as fields. `specs`, `threads`, `agents_from` and
+// `command_line` are not part of it (the job's rewards, the worker's threads).
+const config::Table<PredictiveArgs>& PredictiveStudyFields();
+nlohmann::json ToJson(const PredictiveArgs& args);
+// Absent keys keep the defaults; unknown keys, bad values and ValidatePredictive's
+// failures (but the reward count, the job's) are errors naming the field.
+Result<PredictiveArgs> PredictiveArgsFromJson(const nlohmann::json& j);
+
 // The planner config the study uses: every field set here, none left to MctsConfig's
 // defaults (fixed per-decision budget K, horizon H, γ, rollout policy, c, normalisation).
 mcts::MctsConfig PinnedPlanner(const PredictiveArgs& args);
@@ -91,11 +104,25 @@ struct PredictiveRaw {
   double total_cpu_s = 0;
 };
 
+// Where the study's work runs: every planner ranking's episodes and every agent's
+// training (empty: on args.threads threads here); the learnability measurement runs here.
+// Either way the study is the same apart from the `*_cpu_s` fields.
+struct PredictiveExecutors {
+  mcts::EpisodeExecutor episodes;
+  TrainingExecutor trainings;
+  const std::atomic<bool>* cancel = nullptr;  // set and true: the study stops with kCancelled
+};
+
 // Measures every reward at every level (ValidatePredictive first). With `agents` (the
 // raw measurements read from args.agents_from) the agents' fields are copied from it
 // instead of trained; kInvalidArgument when its rewards or training config differ.
 Result<PredictiveRaw> RunPredictiveStudy(const PredictiveArgs& args, const std::vector<StudyReward>& rewards,
-                                         const ProgressFor& progress = {}, const PredictiveRaw* agents = nullptr);
+                                         const ProgressFor& progress = {}, const PredictiveRaw* agents = nullptr,
+                                         const PredictiveExecutors& executors = {});
+
+// The agents the study trains, in the order it trains them (steering per level with its
+// probe, then the paper-faithful agent): what a job's work caps count.
+Result<std::vector<TrainingUnit>> PredictiveTrainingUnits(const PredictiveArgs& args, int rewards);
 
 // The predictors, in report order: "planner_order" (the ranking: steps, then |d|),
 // "planner_steps", "planner_abs_d", "ladder_area", "effective_horizon", "action_gap",

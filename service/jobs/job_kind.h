@@ -64,6 +64,9 @@ class JobKind {
   // Whether `rewards` is required (true), optional (false) … and how many at most.
   virtual int MinRewards() const { return 1; }
   virtual int MaxRewards() const { return 1; }
+  // The count this server admits: MaxRewards within --max-rewards (a kind with its own
+  // server cap, the study's, overrides it).
+  virtual int RewardCap(const JobLimits& limits) const { return std::min(MaxRewards(), limits.max_rewards); }
   // Kinds whose rewards play named roles (gate: {"candidate", "baseline"}) take one
   // reward per role key instead of a `rewards` list; resolved into `rewards` in this order.
   virtual std::vector<std::string> RewardRoles() const { return {}; }

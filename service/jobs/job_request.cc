@@ -186,7 +186,7 @@ Result<PreparedJob> PrepareJob(const nlohmann::json& body, Store& store, const J
     resolved = std::move(r);
   }
   const int n = static_cast<int>(resolved.rewards.size());
-  const int max = std::min(out.kind->MaxRewards(), limits.max_rewards);
+  const int max = out.kind->RewardCap(limits);
   if (n < out.kind->MinRewards() || n > max) {
     return FieldError("rewards", "a " + kind + " job takes " +
                                      (out.kind->MinRewards() == max ? std::to_string(max)

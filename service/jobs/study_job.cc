@@ -1,17 +1,21 @@
-// `study` jobs: the ranking-agreement study across difficulty ladders
-// (experiments/ranking_agreement/ladder_study.h) over the job's rewards — MCTS speed and
-// budget ladders against DQN agents trained at every level. On workers sharing a store
-// both sides are tasks: the ladders' episodes (as in rank jobs) and every agent's training
-// and evaluation (reward × seed × level), so one study spreads over every worker on every
-// host. The result is the study's results.json, the same apart from the `*_cpu_s` fields
-// whoever ran which task; results.md and the SVG plots are artifacts.
+// `study` jobs over the job's rewards: by default the ranking-agreement study across
+// difficulty ladders (experiments/ranking_agreement/ladder_study.h) — MCTS speed and
+// budget ladders against DQN agents trained at every level; with "study": {"kind":
+// "predictive-validity", …} the predictive-validity study
+// (experiments/predictive_validity/predictive_study.h) — how well the planner, the
+// learnability axis, the combined rule and a training probe predict trained agents. On
+// workers sharing a store both run their planner episodes (as in rank jobs) and every
+// agent's training and evaluation as tasks, so one study spreads over every worker on
+// every host. The result is the study's results.json, the same apart from the `*_cpu_s`
+// fields whoever ran which task; results.md and the SVG plots are artifacts.
 
 #include <algorithm>
 #include <memory>
-#include <mutex>
+#include <variant>
 
 #include <fmt/format.h>
 
+#include "experiments/predictive_validity/predictive_study.h"
 #include "experiments/ranking_agreement/ladder_plots.h"
 #include "experiments/ranking_agreement/ladder_study.h"
 #include "experiments/ranking_agreement/training_tasks.h"
@@ -19,12 +23,16 @@
 #include "service/jobs/job_kind.h"
 #include "service/jobs/job_work.h"
 #include "service/jobs/reward_check.h"
+#include "service/jobs/study_tasks.h"
 #include "service/jobs/work_caps.h"
 
 namespace ra::service {
 namespace {
 
 using experiments::LadderStudyArgs;
+using experiments::PredictiveArgs;
+
+constexpr std::string_view kPredictive = "predictive-validity";
 
 // One DQN training step costs about this many MCTS simulator steps of CPU time (the
 // committed study, experiments/ranking_agreement/ladder: 7.3 M simulator steps per CPU-s
@@ -46,150 +54,175 @@ std::vector<double> PhaseWeights(const LadderStudyArgs& a, int rewards,
   return w;
 }
 
-// The study's phase bars as one job progress: phase k's fraction f is
-// (w_0 + … + w_{k−1} + f·w_k) / Σw.
-experiments::ProgressFor JobProgress(const RunControl& control, std::vector<double> weights) {
-  struct State {
-    std::mutex mu;
-    std::vector<double> weights;
-    std::size_t next = 0;
-  };
-  auto state = std::make_shared<State>();
-  state->weights = std::move(weights);
-  double total = 0;
-  for (double x : state->weights) total += x;
-  return [state, total, &control](const std::string&) -> std::function<void(double)> {
-    std::lock_guard lock(state->mu);
-    const std::size_t phase = std::min(state->next++, state->weights.size() - 1);
-    double before = 0;
-    for (std::size_t i = 0; i < phase; ++i) before += state->weights[i];
-    const double w = state->weights[phase];
-    return [&control, before, w, total](double f) { control.Progress(total > 0 ? (before + f * w) / total : 0); };
-  };
+// A parse error of the study's config, its field named "study.<field>".
+Error InStudy(Error e) {
+  const std::string field = e.field.empty() ? "study" : "study." + e.field;
+  if (!e.field.empty() && e.message.starts_with(e.field + ": ")) e.message = e.message.substr(e.field.size() + 2);
+  e.message = field + ": " + e.message;
+  e.field = field;
+  return e;
 }
 
-// Every agent's training as one task: {"task": "training", "reward", "dqn", "eval_tracks"}.
-experiments::TrainingExecutor TrainingTaskExecutor(TaskRunner& tasks, const std::vector<std::string>& names) {
-  return [&tasks, names](const std::vector<experiments::TrainingUnit>& units, const std::function<void(int)>& done)
-             -> Result<std::vector<experiments::TrainedAgent>> {
-    std::vector<nlohmann::json> specs;
-    for (const auto& u : units) {
-      nlohmann::json spec = experiments::ToJson(u, names[static_cast<std::size_t>(u.reward)]);
-      spec["task"] = "training";
-      specs.push_back(std::move(spec));
-    }
-    int reported = 0;
-    RA_ASSIGN_OR_RETURN(auto results, tasks.RunTasks(specs, [&](int finished) {
-      if (finished > reported) done(finished - reported);
-      reported = std::max(reported, finished);
-    }));
-    std::vector<experiments::TrainedAgent> out;
-    for (const auto& r : results) {
-      RA_ASSIGN_OR_RETURN(auto agent, experiments::TrainedAgentFromJson(r));
-      out.push_back(std::move(agent));
-    }
-    return out;
-  };
-}
+using StudyArgs = std::variant<LadderStudyArgs, PredictiveArgs>;
 
-// The request's "study" object (absent: every default; other keys are refused), with
-// errors naming "study.<field>".
-Result<LadderStudyArgs> ReadStudy(const nlohmann::json& request) {
+// The request's "study" object (absent: the ladder study with every default; other keys
+// are refused), with errors naming "study.<field>". Its "kind" selects the study: absent,
+// the ladder study; "predictive-validity", the predictive-validity study.
+Result<StudyArgs> ReadStudy(const nlohmann::json& request) {
   nlohmann::json rest = WithoutGenericKeys(request);
   nlohmann::json study = nlohmann::json::object();
   if (rest.contains("study")) {
     study = rest.at("study");
     rest.erase("study");
-    if (!study.is_object()) return FieldError("study", "must be a JSON object (StudyConfig)");
+    if (!study.is_object()) return FieldError("study", "must be a JSON object (StudyConfig or PredictiveStudyConfig)");
   }
   if (!rest.empty()) return FieldError(rest.begin().key(), "unknown key (a study job takes \"study\" and \"rewards\")");
-  auto args = experiments::LadderStudyArgsFromJson(study);
-  if (!args) {
-    Error e = args.error();
-    const std::string field = e.field.empty() ? "study" : "study." + e.field;
-    if (!e.field.empty() && e.message.starts_with(e.field + ": ")) e.message = e.message.substr(e.field.size() + 2);
-    e.message = field + ": " + e.message;
-    e.field = field;
-    return std::unexpected(std::move(e));
+  if (study.contains("kind")) {
+    if (study.at("kind") != kPredictive) {
+      return FieldError("study.kind", "must be \"predictive-validity\" (absent: the ladder study)");
+    }
+    study.erase("kind");
+    auto args = experiments::PredictiveArgsFromJson(study);
+    if (!args) return std::unexpected(InStudy(args.error()));
+    return StudyArgs(std::move(*args));
   }
-  return args;
+  auto args = experiments::LadderStudyArgsFromJson(study);
+  if (!args) return std::unexpected(InStudy(args.error()));
+  return StudyArgs(std::move(*args));
+}
+
+nlohmann::json StudyJson(const StudyArgs& args) {
+  if (const auto* p = std::get_if<PredictiveArgs>(&args)) {
+    nlohmann::json j = experiments::ToJson(*p);
+    j["kind"] = kPredictive;
+    return j;
+  }
+  return experiments::ToJson(std::get<LadderStudyArgs>(args));
+}
+
+// The ladder study ranks every reward together: one ranking's candidates, within the
+// server's per-job reward cap as before the predictive study raised the study's.
+Status CheckLadderRewards(int rewards, const JobLimits& limits) {
+  const int max = std::min(mcts::kMaxCandidates, limits.max_rewards);
+  if (rewards <= max) return {};
+  return FieldError("rewards", "a ladder study job takes 2 to " + std::to_string(max) + " rewards, got " +
+                                   std::to_string(rewards) + " (the predictive-validity study takes up to " +
+                                   std::to_string(limits.max_study_rewards) + ")");
+}
+
+Result<std::vector<experiments::StudyReward>> Rewards(const nlohmann::json& config) {
+  std::vector<experiments::StudyReward> out;
+  for (const auto& entry : config.at("rewards")) {
+    RA_ASSIGN_OR_RETURN(auto compiled, CompileEntry(entry));
+    const std::string name = entry.at("name").get<std::string>();
+    out.push_back({name, name, compiled});
+  }
+  return out;
+}
+
+Result<JobOutput> RunLadder(const JobContext& ctx, LadderStudyArgs a) {
+  a.threads = ctx.threads;
+  a.command_line = "POST /v1/jobs {\"kind\": \"study\", …}";
+  RA_ASSIGN_OR_RETURN(auto rewards, Rewards(ctx.config));
+  std::vector<std::string> names;
+  for (const auto& r : rewards) {
+    names.push_back(r.name);
+    a.specs.push_back(r.name);
+  }
+  RA_ASSIGN_OR_RETURN(auto levels, experiments::StudyDqnLevels(a));
+  experiments::LadderStudyExecutors executors;
+  executors.cancel = ctx.control.cancel;
+  if (ctx.tasks != nullptr) {
+    executors.episodes = EpisodeTaskExecutor(*ctx.tasks, {{"task", "episodes"}});
+    executors.trainings = TrainingTaskExecutor(*ctx.tasks, names);
+  }
+  const auto progress = JobProgress(ctx.control, PhaseWeights(a, static_cast<int>(rewards.size()), levels));
+  RA_ASSIGN_OR_RETURN(auto study, experiments::RunLadderStudy(a, rewards, progress, executors));
+  if (ctx.control.Cancelled()) return MakeError(ErrorKind::kCancelled, "cancelled", "cancelled");
+  JobOutput out;
+  out.result = experiments::LadderStudyJson(study);
+  for (const auto& side : study.sides) out.sim_steps += side.speed_ladder->sim_steps + side.budget_ladder->sim_steps;
+  out.artifacts.push_back({"results.md", "report", "text/markdown", experiments::LadderStudyMarkdown(study), ""});
+  RA_ASSIGN_OR_RETURN(auto plots, experiments::LadderStudyPlots(out.result));
+  for (auto& plot : plots) out.artifacts.push_back({plot.name, "report", "image/svg+xml", std::move(plot.svg), ""});
+  return out;
+}
+
+Result<JobOutput> RunPredictive(const JobContext& ctx, PredictiveArgs a) {
+  a.threads = ctx.threads;
+  a.command_line = "POST /v1/jobs {\"kind\": \"study\", \"study\": {\"kind\": \"predictive-validity\", …}}";
+  RA_ASSIGN_OR_RETURN(auto rewards, Rewards(ctx.config));
+  std::vector<std::string> names;
+  for (const auto& r : rewards) {
+    names.push_back(r.name);
+    a.specs.push_back(r.name);
+  }
+  experiments::PredictiveExecutors executors;
+  executors.cancel = ctx.control.cancel;
+  if (ctx.tasks != nullptr) {
+    executors.episodes = EpisodeTaskExecutor(*ctx.tasks, {{"task", "episodes"}});
+    executors.trainings = TrainingTaskExecutor(*ctx.tasks, names);
+  }
+  RA_ASSIGN_OR_RETURN(auto work, EstimatePredictiveWork(a, static_cast<int>(rewards.size())));
+  const auto progress = JobProgress(
+      ctx.control, {work.planner_sim_steps + work.learnability_sim_steps, work.train_steps * kSimStepsPerTrainStep});
+  RA_ASSIGN_OR_RETURN(auto raw, experiments::RunPredictiveStudy(a, rewards, progress, nullptr, executors));
+  if (ctx.control.Cancelled()) return MakeError(ErrorKind::kCancelled, "cancelled", "cancelled");
+  const experiments::PredictiveScores scores = experiments::ScorePredictive(raw);
+  JobOutput out;
+  out.result = experiments::PredictiveJson(raw, scores);
+  out.artifacts.push_back({"results.md", "report", "text/markdown", experiments::PredictiveMarkdown(raw, scores), ""});
+  RA_ASSIGN_OR_RETURN(auto plots, experiments::PredictivePlots(scores, raw.names));
+  for (auto& plot : plots) out.artifacts.push_back({plot.name, "report", "image/svg+xml", std::move(plot.svg), ""});
+  return out;
 }
 
 class StudyKind final : public JobKind {
  public:
   std::string_view Name() const override { return "study"; }
   int MinRewards() const override { return 2; }
-  int MaxRewards() const override { return mcts::kMaxCandidates; }
+  // The ladder study's own cap is checked with its work (CheckLadderRewards).
+  int MaxRewards() const override { return 1000; }
+  int RewardCap(const JobLimits& limits) const override { return std::min(MaxRewards(), limits.max_study_rewards); }
 
   Result<nlohmann::json> Normalize(const nlohmann::json& request, const JobLimits&) const override {
     RA_ASSIGN_OR_RETURN(auto a, ReadStudy(request));
-    return nlohmann::json{{"study", experiments::ToJson(a)}};
+    return nlohmann::json{{"study", StudyJson(a)}};
   }
 
-  // Its ladders and agents, summed: a study's own totals (CheckStudyWork, which checks the
-  // environment of every ladder level too).
+  // Its planner work and agents, summed: a study's own totals (CheckStudyWork and
+  // CheckPredictiveWork, which check the environment of every level too).
   Status DeclareWork(const nlohmann::json& config, JobWork& work) const override {
     RA_ASSIGN_OR_RETURN(auto a, ReadStudy(config));
     const int rewards = static_cast<int>(config.at("rewards").size());
-    work.own_checks.push_back([a, rewards](const JobLimits& limits) { return CheckStudyWork(a, rewards, limits); });
+    if (const auto* p = std::get_if<PredictiveArgs>(&a)) {
+      work.own_checks.push_back([p = *p, rewards](const JobLimits& limits) {
+        return CheckPredictiveWork(p, rewards, limits);
+      });
+      return {};
+    }
+    work.own_checks.push_back([l = std::get<LadderStudyArgs>(a), rewards](const JobLimits& limits) -> Status {
+      RA_TRY(CheckLadderRewards(rewards, limits));
+      return CheckStudyWork(l, rewards, limits);
+    });
     return {};
   }
 
   Result<JobOutput> Run(const JobContext& ctx) const override {
     RA_ASSIGN_OR_RETURN(auto a, ReadStudy(ctx.config));
-    a.threads = ctx.threads;
-    a.command_line = "POST /v1/jobs {\"kind\": \"study\", …}";
-    RA_ASSIGN_OR_RETURN(auto rewards, Rewards(ctx.config));
-    std::vector<std::string> names;
-    for (const auto& r : rewards) {
-      names.push_back(r.name);
-      a.specs.push_back(r.name);
-    }
-    RA_ASSIGN_OR_RETURN(auto levels, experiments::StudyDqnLevels(a));
-    experiments::LadderStudyExecutors executors;
-    executors.cancel = ctx.control.cancel;
-    if (ctx.tasks != nullptr) {
-      executors.episodes = EpisodeTaskExecutor(*ctx.tasks, {{"task", "episodes"}});
-      executors.trainings = TrainingTaskExecutor(*ctx.tasks, names);
-    }
-    const auto progress = JobProgress(ctx.control, PhaseWeights(a, static_cast<int>(rewards.size()), levels));
-    RA_ASSIGN_OR_RETURN(auto study, experiments::RunLadderStudy(a, rewards, progress, executors));
-    if (ctx.control.Cancelled()) return MakeError(ErrorKind::kCancelled, "cancelled", "cancelled");
-    JobOutput out;
-    out.result = experiments::LadderStudyJson(study);
-    for (const auto& side : study.sides) out.sim_steps += side.speed_ladder->sim_steps + side.budget_ladder->sim_steps;
-    out.artifacts.push_back({"results.md", "report", "text/markdown", experiments::LadderStudyMarkdown(study), ""});
-    RA_ASSIGN_OR_RETURN(auto plots, experiments::LadderStudyPlots(out.result));
-    for (auto& plot : plots) out.artifacts.push_back({plot.name, "report", "image/svg+xml", std::move(plot.svg), ""});
-    return out;
+    if (auto* p = std::get_if<PredictiveArgs>(&a)) return RunPredictive(ctx, std::move(*p));
+    return RunLadder(ctx, std::move(std::get<LadderStudyArgs>(a)));
   }
 
   // {"task": "episodes", …} (episode_task_executor.h) or {"task": "training", …}
-  // (experiments/ranking_agreement/training_tasks.h).
+  // (experiments/ranking_agreement/training_tasks.h), whichever study made them.
   Result<nlohmann::json> RunTask(const JobContext& ctx, const nlohmann::json& spec) const override {
     const std::string task = spec.is_object() && spec.contains("task") && spec.at("task").is_string()
                                  ? spec.at("task").get<std::string>()
                                  : "";
     if (task == "episodes") return RunEpisodeTask(ctx, spec);
-    if (task == "training") {
-      RA_ASSIGN_OR_RETURN(auto named, experiments::TrainingUnitFromJson(spec));
-      RA_ASSIGN_OR_RETURN(auto compiled, CompileNamedEntry(ctx.config, named.reward_name));
-      const experiments::StudyReward reward{named.reward_name, named.reward_name, compiled};
-      RA_ASSIGN_OR_RETURN(auto agent, experiments::RunTrainingUnit(reward, named.unit, ctx.control));
-      return experiments::ToJson(agent);
-    }
+    if (task == "training") return RunTrainingTask(ctx, spec);
     return MakeError(ErrorKind::kInternal, "bad_task", "a study task is \"episodes\" or \"training\"");
-  }
-
- private:
-  static Result<std::vector<experiments::StudyReward>> Rewards(const nlohmann::json& config) {
-    std::vector<experiments::StudyReward> out;
-    for (const auto& entry : config.at("rewards")) {
-      RA_ASSIGN_OR_RETURN(auto compiled, CompileEntry(entry));
-      const std::string name = entry.at("name").get<std::string>();
-      out.push_back({name, name, compiled});
-    }
-    return out;
   }
 };
 

@@ -237,6 +237,7 @@ Status AdmitWork(const JobWork& work, const JobLimits& limits, std::string_view 
 nlohmann::json LimitsJson(const JobLimits& l) {
   return {{"tracks_count", l.max_tracks},
           {"rewards_per_job", l.max_rewards},
+          {"study_rewards_per_job", l.max_study_rewards},
           {"mcts_iterations", l.max_iterations},
           {"mcts_depth", l.max_rollout_depth},
           {"env_max_steps", l.max_episode_steps},

@@ -25,6 +25,7 @@ struct DqnConfig;
 }
 namespace ra::experiments {
 struct LadderStudyArgs;
+struct PredictiveArgs;
 }
 
 namespace ra::service {
@@ -54,6 +55,20 @@ double LadderSimSteps(const mcts::RankConfig& rank, int candidates);
 // policy within max_sim_steps, each agent within max_train_work, all agents together
 // within max_study_work. Errors name `study.<field>`.
 Status CheckStudyWork(const experiments::LadderStudyArgs& study, int rewards, const JobLimits& limits);
+
+// A predictive-validity study job (predictive_work.cc): its estimated simulator steps —
+// every reward's planner episodes and learnability measurement at every level — and the
+// training steps of every agent (the probes are these trainings read early).
+struct PredictiveWork {
+  double planner_sim_steps = 0;
+  double learnability_sim_steps = 0;
+  double train_steps = 0;
+};
+Result<PredictiveWork> EstimatePredictiveWork(const experiments::PredictiveArgs& study, int rewards);
+// The single-field caps, every level's environment, planner and learnability within
+// max_sim_steps, each agent within max_train_work, all agents (their probes' evaluations
+// included) within max_study_work. Errors name `study.<field>`.
+Status CheckPredictiveWork(const experiments::PredictiveArgs& study, int rewards, const JobLimits& limits);
 
 struct JobWork;
 

@@ -14,7 +14,9 @@
 
 #include "baselines/mpc_config.h"
 #include "dqn/dqn_config.h"
+#include "experiments/predictive_validity/predictive_study.h"
 #include "experiments/ranking_agreement/ladder_study.h"
+#include "learnability/learnability_config.h"
 #include "mcts/ladder_config.h"
 #include "mcts/mcts_config.h"
 #include "mcts/rank.h"
@@ -53,6 +55,12 @@ const std::map<std::string, TableView>& Tables() {
                    config::OpenApiSchema(sim::TrackSetFields(), rank_tracks), "Tracks"};
     t["study"] = {config::MarkdownTable(experiments::LadderStudyFields()),
                   config::OpenApiSchema(experiments::LadderStudyFields()), "StudyConfig"};
+    // The predictive-validity study's config; the spec's object also holds its "kind".
+    t["predictive_study"] = {config::MarkdownTable(experiments::PredictiveStudyFields()),
+                             config::OpenApiSchema(experiments::PredictiveStudyFields()), "PredictiveStudyConfig",
+                             false};
+    t["learnability"] = {config::MarkdownTable(learnability::LearnabilityConfigFields()),
+                         config::OpenApiSchema(learnability::LearnabilityConfigFields()), "LearnabilityConfig"};
     t["rank"] = {config::MarkdownTable(mcts::RankConfigFields()), config::OpenApiSchema(mcts::RankConfigFields()),
                  "JobRequest", false};
     // The flags of `serve` and `worker` (service/service_settings.h): docs only, no schema.
@@ -161,6 +169,18 @@ TEST(ConfigFields, JsonRoundTripsAndKeepsTheBase) {
   EXPECT_EQ(dback->hidden, (std::vector<int>{32}));
   EXPECT_EQ(dback->env.max_steps, 77);
   EXPECT_EQ(dback->lr, 0.01);
+
+  experiments::PredictiveArgs p;
+  p.speeds = {10, 25, 40};
+  p.paper_speed = 25;
+  p.learnability.max_k = 2;
+  p.rollout = mcts::RolloutPolicy::kGreedy;
+  auto pback = experiments::PredictiveArgsFromJson(experiments::ToJson(p));
+  ASSERT_TRUE(pback) << pback.error().message;
+  EXPECT_EQ(experiments::ToJson(*pback), experiments::ToJson(p));
+  auto pbad = experiments::PredictiveArgsFromJson(json{{"learnability", {{"rollouts", 1}}}});
+  ASSERT_FALSE(pbad);
+  EXPECT_EQ(pbad.error().field, "learnability.rollouts");
 
   baselines::MpcConfig m;
   m.mode = baselines::MpcMode::kReceding;
