@@ -244,7 +244,7 @@ components:
             - {$ref: '#/components/schemas/PredictiveStudyConfig'}
         compare: {$ref: '#/components/schemas/CompareJobOptions'}
         analysis: {type: boolean, default: true, description: "rank: with two candidates or more, also compare them (docs/analysis.md) into result.analysis and the distance.svg artifact; false skips it (and is then part of the config)."}
-        learnability: {type: boolean, default: false, description: "rank (with or without a ladder): also measure each ranked candidate's learnability (docs/learnability.md) into its row's learnability and the result's predicted_learner_order, learner_order_rule and learnability_config, as rank --learnability does; true is then part of the config."}
+        learnability: {type: boolean, default: false, description: "rank (with or without a ladder), gate and the ladder study (study jobs without study.kind; the predictive-validity study refuses it): also measure each ranked candidate's learnability (docs/learnability.md) into its row's learnability and the result's predicted_learner_order, learner_order_rule and learnability_config, as rank --learnability does (a ladder study: into its results.json's learnability object); true is then part of the config."}
         tracks: {$ref: '#/components/schemas/Tracks', description: "Evaluation tracks; the default count and the cap depend on the kind (docs/config.md)."}
         adaptive: {type: boolean, default: false, description: "rank: successive elimination on paired differences."}
         adaptive_round: {type: integer, minimum: 2, maximum: 10000, default: 10, description: "rank: episodes per candidate per adaptive round."}

@@ -189,6 +189,7 @@ Result<GateReport> RunGate(const GateSide& candidate, const GateSide& baseline, 
   report.verdict = Evaluate(config.rules, report.measured);
   report.ranking = mcts::ToJson(ranked, false);
   report.sim_steps = ranked.sim_steps;
+  report.ranked = std::make_shared<const mcts::RankReport>(std::move(ranked));
   report.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
   control.Progress(1.0);
   return report;

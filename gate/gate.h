@@ -45,6 +45,9 @@ struct GateReport {
   std::string baseline;
   Measurements measured;
   nlohmann::json ranking;  // mcts::ToJson of the two-row ranking (rows "candidate", "baseline")
+  // That ranking itself (null when the pair was certified equivalent and not ranked): what
+  // the learnability axis reads (docs/learnability.md).
+  std::shared_ptr<const mcts::RankReport> ranked;
   GateConfig config;
   double wall_s = 0;
   std::int64_t sim_steps = 0;

@@ -37,7 +37,8 @@ double PlannerAbsD(const mcts::RankReport& report, const mcts::RankedRow& row) {
 }  // namespace
 
 Status AttachLearnability(nlohmann::json& report_json, const mcts::RankReport& report,
-                          const std::vector<LearnabilityCandidate>& candidates, LearnabilityConfig config) {
+                          const std::vector<LearnabilityCandidate>& candidates, LearnabilityConfig config,
+                          const std::atomic<bool>* cancel) {
   config.threads = report.config.threads;
   std::vector<LearnerRow> rows;
   for (std::size_t i = 0; i < report.ranking.size(); ++i) {
@@ -47,6 +48,7 @@ Status AttachLearnability(nlohmann::json& report_json, const mcts::RankReport& r
       if (c.name == row.stats.name) cand = &c;
     }
     if (cand == nullptr) continue;
+    if (cancel != nullptr && cancel->load()) return MakeError(ErrorKind::kCancelled, "cancelled", "cancelled");
     RA_ASSIGN_OR_RETURN(auto l, Measure(cand->reward, report.config.env, report.config.mcts, report.config.seed0,
                                         report.config.tracks, config));
     report_json["ranking"][i]["learnability"] = ToJson(l);

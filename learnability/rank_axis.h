@@ -5,6 +5,7 @@
 // (learner_order.h), "learner_order_rule" and "learnability_config".
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,8 +25,10 @@ struct LearnabilityCandidate {
 
 // `report_json` is mcts::ToJson(report) (with or without detail: only the order of its
 // "ranking" rows matters). Rows are matched to candidates by name; unranked (failed)
-// candidates are skipped. The measurement runs on report.config.threads threads.
+// candidates are skipped. The measurement runs on report.config.threads threads. Once
+// `cancel` is set and true it stops before the next candidate with kCancelled.
 Status AttachLearnability(nlohmann::json& report_json, const mcts::RankReport& report,
-                          const std::vector<LearnabilityCandidate>& candidates, LearnabilityConfig config);
+                          const std::vector<LearnabilityCandidate>& candidates, LearnabilityConfig config,
+                          const std::atomic<bool>* cancel = nullptr);
 
 }  // namespace ra::learnability

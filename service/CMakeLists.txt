@@ -27,5 +27,6 @@ ra_add_library(ra_service
        nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt Threads::Threads
        ra_experiments ra_plots ra_dashboard ra_learnability ra_mcts ra_dqn ra_baselines ra_solvers ra_gate ra_analysis OpenSSL::SSL OpenSSL::Crypto
   PCH <spdlog/spdlog.h>)
-# These keep helpers named like train_job.cc's and migrate_sqlite.cc's.
-ra_unity_alone(${CMAKE_CURRENT_SOURCE_DIR}/jobs/tune_job.cc ${CMAKE_CURRENT_SOURCE_DIR}/ops/migrate_postgres.cc)
+# These keep helpers named like train_job.cc's (ReadConfig, …) and migrate_sqlite.cc's.
+ra_unity_alone(${CMAKE_CURRENT_SOURCE_DIR}/jobs/tune_job.cc ${CMAKE_CURRENT_SOURCE_DIR}/ops/migrate_postgres.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/jobs/mpc_job.cc)

@@ -148,6 +148,7 @@ Result<MctsSide> RunMctsSide(const LadderStudyArgs& a, const std::vector<mcts::C
   side.speed_ladder = speed_rank->ladder;
   side.budget_ladder = budget_rank->ladder;
   side.one_ranking_cpu_s = speed_rank->ladder->levels[0]->candidate_cpu_s;
+  side.speed_report = std::make_shared<const mcts::RankReport>(std::move(*speed_rank));
   return side;
 }
 

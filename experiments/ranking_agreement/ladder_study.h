@@ -90,6 +90,9 @@ struct MctsSide {
   std::string rollout;
   std::vector<LevelScores> speed, budget;  // per level of each ladder
   std::shared_ptr<const mcts::LadderReport> speed_ladder, budget_ladder;
+  // The speed ladder's whole ranking (its base config, easiest level and ladder): what the
+  // learnability axis reads when a study job asks for it (docs/learnability.md).
+  std::shared_ptr<const mcts::RankReport> speed_report;
   double speed_cpu_s = 0, budget_cpu_s = 0, one_ranking_cpu_s = 0;
   std::vector<TauCi> per_level;            // per speed level
   TauCi areas, budget_tau;                 // speed-ladder areas; iterations vs training budgets

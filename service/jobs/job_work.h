@@ -29,6 +29,9 @@ struct JobWork {
     int candidates = 1;          // rewards ranked together
     double repeats = 1;          // whole rankings run (tune: its budget)
     std::string repeats_field;   // the field that sets `repeats`
+    // Each candidate's learnability is measured too, once at the ranking's base config
+    // (docs/learnability.md), at the default learnability config.
+    bool learnability = false;
   };
   struct Training {
     dqn::DqnConfig dqn;  // its env is checked as "dqn.env"

@@ -127,7 +127,7 @@ class RankKind final : public JobKind {
 
   Status DeclareWork(const nlohmann::json& config, JobWork& work) const override {
     RA_ASSIGN_OR_RETURN(auto rank, mcts::RankConfigFromJson(EngineConfig(config)));
-    work.rankings.push_back({rank, static_cast<int>(config.at("rewards").size()), 1, ""});
+    work.rankings.push_back({rank, static_cast<int>(config.at("rewards").size()), 1, "", false});
     return {};
   }
 

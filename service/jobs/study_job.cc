@@ -7,7 +7,8 @@
 // workers sharing a store both run their planner episodes (as in rank jobs) and every
 // agent's training and evaluation as tasks, so one study spreads over every worker on
 // every host. The result is the study's results.json, the same apart from the `*_cpu_s`
-// fields whoever ran which task; results.md and the SVG plots are artifacts.
+// fields whoever ran which task; results.md and the SVG plots are artifacts. With
+// "learnability": true the ladder study's results also carry the learnability axis.
 
 #include <algorithm>
 #include <memory>
@@ -19,9 +20,11 @@
 #include "experiments/ranking_agreement/ladder_plots.h"
 #include "experiments/ranking_agreement/ladder_study.h"
 #include "experiments/ranking_agreement/training_tasks.h"
+#include "learnability/learnability_config.h"
 #include "service/jobs/episode_task_executor.h"
 #include "service/jobs/job_kind.h"
 #include "service/jobs/job_work.h"
+#include "service/jobs/learnability_axis.h"
 #include "service/jobs/reward_check.h"
 #include "service/jobs/study_tasks.h"
 #include "service/jobs/work_caps.h"
@@ -65,30 +68,44 @@ Error InStudy(Error e) {
 
 using StudyArgs = std::variant<LadderStudyArgs, PredictiveArgs>;
 
-// The request's "study" object (absent: the ladder study with every default; other keys
-// are refused), with errors naming "study.<field>". Its "kind" selects the study: absent,
-// the ladder study; "predictive-validity", the predictive-validity study.
-Result<StudyArgs> ReadStudy(const nlohmann::json& request) {
+struct StudyRequest {
+  StudyArgs args;
+  bool learnability = false;  // the ladder study's learnability axis (learnability_axis.h)
+};
+
+// The request's "study" object (absent: the ladder study with every default) and its
+// "learnability" flag (other keys are refused), with errors naming "study.<field>". The
+// study's "kind" selects it: absent, the ladder study; "predictive-validity", the
+// predictive-validity study (which measures learnability always and refuses the flag).
+Result<StudyRequest> ReadStudy(const nlohmann::json& request) {
   nlohmann::json rest = WithoutGenericKeys(request);
+  RA_ASSIGN_OR_RETURN(const bool learn, ReadLearnabilityFlag(rest));
+  rest.erase("learnability");
   nlohmann::json study = nlohmann::json::object();
   if (rest.contains("study")) {
     study = rest.at("study");
     rest.erase("study");
     if (!study.is_object()) return FieldError("study", "must be a JSON object (StudyConfig or PredictiveStudyConfig)");
   }
-  if (!rest.empty()) return FieldError(rest.begin().key(), "unknown key (a study job takes \"study\" and \"rewards\")");
+  if (!rest.empty()) {
+    return FieldError(rest.begin().key(), "unknown key (a study job takes \"study\", \"rewards\" and \"learnability\")");
+  }
   if (study.contains("kind")) {
     if (study.at("kind") != kPredictive) {
       return FieldError("study.kind", "must be \"predictive-validity\" (absent: the ladder study)");
     }
+    if (learn) {
+      return FieldError("learnability", "the predictive-validity study measures learnability at every speed always; "
+                                        "leave the field out");
+    }
     study.erase("kind");
     auto args = experiments::PredictiveArgsFromJson(study);
     if (!args) return std::unexpected(InStudy(args.error()));
-    return StudyArgs(std::move(*args));
+    return StudyRequest{std::move(*args), false};
   }
   auto args = experiments::LadderStudyArgsFromJson(study);
   if (!args) return std::unexpected(InStudy(args.error()));
-  return StudyArgs(std::move(*args));
+  return StudyRequest{std::move(*args), learn};
 }
 
 nlohmann::json StudyJson(const StudyArgs& args) {
@@ -120,7 +137,14 @@ Result<std::vector<experiments::StudyReward>> Rewards(const nlohmann::json& conf
   return out;
 }
 
-Result<JobOutput> RunLadder(const JobContext& ctx, LadderStudyArgs a) {
+// The simulator steps of measuring every reward's learnability at the ladder study's base
+// config (its speed ladder's ranking config).
+double LadderLearnabilitySteps(const LadderStudyArgs& a, int rewards) {
+  const mcts::RankConfig rc = experiments::StudyRankConfig(a, a.rollouts.front(), false);
+  return rewards * learnability::LearnabilitySimSteps({}, rc.mcts.iterations, rc.mcts.depth, rc.tracks);
+}
+
+Result<JobOutput> RunLadder(const JobContext& ctx, LadderStudyArgs a, bool learn) {
   a.threads = ctx.threads;
   a.command_line = "POST /v1/jobs {\"kind\": \"study\", …}";
   RA_ASSIGN_OR_RETURN(auto rewards, Rewards(ctx.config));
@@ -145,6 +169,15 @@ Result<JobOutput> RunLadder(const JobContext& ctx, LadderStudyArgs a) {
   out.artifacts.push_back({"results.md", "report", "text/markdown", experiments::LadderStudyMarkdown(study), ""});
   RA_ASSIGN_OR_RETURN(auto plots, experiments::LadderStudyPlots(out.result));
   for (auto& plot : plots) out.artifacts.push_back({plot.name, "report", "image/svg+xml", std::move(plot.svg), ""});
+  if (learn) {
+    // After the plots: the axis is beside the study's results, not part of its figures.
+    std::vector<learnability::LearnabilityCandidate> candidates;
+    for (const auto& r : rewards) candidates.push_back({r.name, r.reward});
+    RA_ASSIGN_OR_RETURN(auto axis,
+                        LearnabilityAxis(*study.sides.front().speed_report, candidates, ctx.control.cancel));
+    out.sim_steps += axis.at("sim_steps").get<std::int64_t>();
+    out.result["learnability"] = std::move(axis);
+  }
   return out;
 }
 
@@ -186,14 +219,18 @@ class StudyKind final : public JobKind {
   int RewardCap(const JobLimits& limits) const override { return std::min(MaxRewards(), limits.max_study_rewards); }
 
   Result<nlohmann::json> Normalize(const nlohmann::json& request, const JobLimits&) const override {
-    RA_ASSIGN_OR_RETURN(auto a, ReadStudy(request));
-    return nlohmann::json{{"study", StudyJson(a)}};
+    RA_ASSIGN_OR_RETURN(auto r, ReadStudy(request));
+    nlohmann::json normalised = {{"study", StudyJson(r.args)}};
+    // Only when true, so the configs (and cache keys) of existing study jobs are unchanged.
+    if (r.learnability) normalised["learnability"] = true;
+    return normalised;
   }
 
   // Its planner work and agents, summed: a study's own totals (CheckStudyWork and
   // CheckPredictiveWork, which check the environment of every level too).
   Status DeclareWork(const nlohmann::json& config, JobWork& work) const override {
-    RA_ASSIGN_OR_RETURN(auto a, ReadStudy(config));
+    RA_ASSIGN_OR_RETURN(auto r, ReadStudy(config));
+    const StudyArgs& a = r.args;
     const int rewards = static_cast<int>(config.at("rewards").size());
     if (const auto* p = std::get_if<PredictiveArgs>(&a)) {
       work.own_checks.push_back([p = *p, rewards](const JobLimits& limits) {
@@ -201,17 +238,18 @@ class StudyKind final : public JobKind {
       });
       return {};
     }
-    work.own_checks.push_back([l = std::get<LadderStudyArgs>(a), rewards](const JobLimits& limits) -> Status {
-      RA_TRY(CheckLadderRewards(rewards, limits));
-      return CheckStudyWork(l, rewards, limits);
-    });
+    work.own_checks.push_back(
+        [l = std::get<LadderStudyArgs>(a), rewards, learn = r.learnability](const JobLimits& limits) -> Status {
+          RA_TRY(CheckLadderRewards(rewards, limits));
+          return CheckStudyWork(l, rewards, limits, learn ? LadderLearnabilitySteps(l, rewards) : 0);
+        });
     return {};
   }
 
   Result<JobOutput> Run(const JobContext& ctx) const override {
-    RA_ASSIGN_OR_RETURN(auto a, ReadStudy(ctx.config));
-    if (auto* p = std::get_if<PredictiveArgs>(&a)) return RunPredictive(ctx, std::move(*p));
-    return RunLadder(ctx, std::move(std::get<LadderStudyArgs>(a)));
+    RA_ASSIGN_OR_RETURN(auto r, ReadStudy(ctx.config));
+    if (auto* p = std::get_if<PredictiveArgs>(&r.args)) return RunPredictive(ctx, std::move(*p));
+    return RunLadder(ctx, std::move(std::get<LadderStudyArgs>(r.args)), r.learnability);
   }
 
   // {"task": "episodes", …} (episode_task_executor.h) or {"task": "training", …}

@@ -52,7 +52,7 @@ class TuneKind final : public JobKind {
   // `budget` rankings of the one reward, each under the rank config.
   Status DeclareWork(const nlohmann::json& config, JobWork& work) const override {
     RA_ASSIGN_OR_RETURN(auto c, ReadConfig(config));
-    work.rankings.push_back({c.rank, 1, static_cast<double>(c.budget), "tune.budget"});
+    work.rankings.push_back({c.rank, 1, static_cast<double>(c.budget), "tune.budget", false});
     return {};
   }
 

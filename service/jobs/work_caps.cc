@@ -6,6 +6,7 @@
 
 #include "dqn/dqn_config.h"
 #include "experiments/ranking_agreement/ladder_study.h"
+#include "learnability/learnability_config.h"
 #include "mcts/ladder.h"
 #include "mcts/rank.h"
 #include "service/jobs/job_kind.h"
@@ -89,7 +90,7 @@ mcts::RankConfig AtLevel(const mcts::RankConfig& rank, double level) {
 }  // namespace
 
 Status CheckRankWork(const mcts::RankConfig& rank, int candidates, const JobLimits& limits, double repeats,
-                     const std::string& repeats_field) {
+                     const std::string& repeats_field, double learnability_steps) {
   if (auto s = CheckEnvSense(rank.env, "env", limits); !s) return s;
   double steps = 0;
   if (rank.ladder) {
@@ -102,7 +103,7 @@ Status CheckRankWork(const mcts::RankConfig& rank, int candidates, const JobLimi
   } else {
     steps = RankSimSteps(rank, candidates);
   }
-  steps *= repeats;
+  steps = steps * repeats + learnability_steps;
   if (steps <= limits.max_sim_steps) return {};
   const std::string budget = rank.mcts.budget == mcts::BudgetKind::kSimSteps
                                  ? fmt::format("{} mcts.sim_steps", rank.mcts.sim_steps)
@@ -110,6 +111,7 @@ Status CheckRankWork(const mcts::RankConfig& rank, int candidates, const JobLimi
                                                rank.mcts.depth);
   std::string extra = repeats_field.empty() ? "" : fmt::format(" × {} {}", repeats, repeats_field);
   if (rank.ladder) extra += fmt::format(", summed over {} ladder.levels", rank.ladder->levels.size());
+  if (learnability_steps > 0) extra += fmt::format(", plus {:.3g} measuring learnability", learnability_steps);
   return OverLimit("tracks.count",
                    fmt::format("the job would run about {:.3g} simulator steps ({} rewards × {} tracks.count × {} "
                                "env.max_steps × {}{}), over this server's cap of {:.3g} (--max-sim-steps); lower "
@@ -162,7 +164,8 @@ double LadderSimSteps(const mcts::RankConfig& rank, int candidates) {
   return steps;
 }
 
-Status CheckStudyWork(const experiments::LadderStudyArgs& a, int rewards, const JobLimits& limits) {
+Status CheckStudyWork(const experiments::LadderStudyArgs& a, int rewards, const JobLimits& limits,
+                      double learnability_steps) {
   RA_TRY(CapAt(a.tracks, limits.max_tracks, "study.tracks.count"));
   RA_TRY(CapAt(a.iterations, limits.max_iterations, "study.iterations"));
   for (double level : a.budget_ladder.levels) {
@@ -171,7 +174,7 @@ Status CheckStudyWork(const experiments::LadderStudyArgs& a, int rewards, const 
   RA_TRY(CapAt(a.max_steps, limits.max_episode_steps, "study.max_steps"));
   RA_TRY(CapAt(a.dqn_steps, limits.max_train_steps, "study.dqn_steps"));
   RA_TRY(CapAt(a.dqn_checkpoints.back(), limits.max_train_steps, "study.dqn_checkpoints"));
-  double sim_steps = 0;
+  double sim_steps = learnability_steps;
   for (mcts::RolloutPolicy r : a.rollouts) {
     for (bool budget : {false, true}) {
       const mcts::RankConfig rank = experiments::StudyRankConfig(a, r, budget);
@@ -185,9 +188,10 @@ Status CheckStudyWork(const experiments::LadderStudyArgs& a, int rewards, const 
   if (sim_steps > limits.max_sim_steps) {
     return OverLimit("study.tracks.count",
                      fmt::format("the MCTS ladders would take about {:.3g} simulator steps ({} rewards × {} tracks × "
-                                 "{} rollout policies × both ladders), over this server's cap of {:.3g} "
+                                 "{} rollout policies × both ladders{}), over this server's cap of {:.3g} "
                                  "(--max-sim-steps); lower tracks.count, iterations, max_steps or the levels",
-                                 sim_steps, rewards, a.tracks, a.rollouts.size(), limits.max_sim_steps));
+                                 sim_steps, rewards, a.tracks, a.rollouts.size(),
+                                 learnability_steps > 0 ? ", plus measuring learnability" : "", limits.max_sim_steps));
   }
   RA_ASSIGN_OR_RETURN(auto levels, experiments::StudyDqnLevels(a));
   double work = 0;
@@ -225,7 +229,11 @@ Status AdmitWork(const JobWork& work, const JobLimits& limits, std::string_view 
       for (double level : c.ladder->levels) RA_TRY(CapAt(static_cast<int>(level), limits.max_iterations, "ladder.levels"));
     }
     RA_TRY(CapAt(c.env.max_steps, limits.max_episode_steps, "env.max_steps"));
-    RA_TRY(CheckRankWork(c, r.candidates, limits, r.repeats, r.repeats_field));
+    const double learn = r.learnability ? r.candidates * learnability::LearnabilitySimSteps(
+                                                              learnability::LearnabilityConfig{}, c.mcts.iterations,
+                                                              c.mcts.depth, c.tracks)
+                                        : 0;
+    RA_TRY(CheckRankWork(c, r.candidates, limits, r.repeats, r.repeats_field, learn));
   }
   for (const JobWork::Training& t : work.trainings) {
     RA_TRY(CheckDqnWork(t.dqn, t.eval_tracks, t.eval_max_steps, limits));

@@ -41,8 +41,10 @@ double TrackPoints(const sim::EnvConfig& env);
 
 // Simulator steps of ranking `candidates` rewards (plus the references) under `rank`.
 double RankSimSteps(const mcts::RankConfig& rank, int candidates);
+// `learnability_steps`: simulator steps of measuring the candidates' learnability, added
+// once (not per repeat).
 Status CheckRankWork(const mcts::RankConfig& rank, int candidates, const JobLimits& limits,
-                     double repeats = 1, const std::string& repeats_field = "");
+                     double repeats = 1, const std::string& repeats_field = "", double learnability_steps = 0);
 
 // Multiply-adds of training and evaluating the network, and the replay buffer's bytes.
 double DqnWork(const dqn::DqnConfig& dqn, int eval_tracks, int eval_max_steps);
@@ -54,7 +56,10 @@ double LadderSimSteps(const mcts::RankConfig& rank, int candidates);
 // A study job (study_job.cc): the single-field caps, the MCTS ladders of every rollout
 // policy within max_sim_steps, each agent within max_train_work, all agents together
 // within max_study_work. Errors name `study.<field>`.
-Status CheckStudyWork(const experiments::LadderStudyArgs& study, int rewards, const JobLimits& limits);
+// `learnability_steps`: the rewards' learnability measurement ("learnability": true), counted
+// with the ladders.
+Status CheckStudyWork(const experiments::LadderStudyArgs& study, int rewards, const JobLimits& limits,
+                      double learnability_steps = 0);
 
 // A predictive-validity study job (predictive_work.cc): its estimated simulator steps —
 // every reward's planner episodes and learnability measurement at every level — and the

@@ -1,10 +1,13 @@
 #include "learnability/learnability.h"
 
+#include <atomic>
 #include <memory>
 
 #include <gtest/gtest.h>
 
 #include "learnability/learner_order.h"
+#include "learnability/rank_axis.h"
+#include "mcts/rank.h"
 #include "reward/compiled_reward.h"
 
 namespace ra::learnability {
@@ -135,6 +138,46 @@ TEST(LearnabilityTest, BadConfigIsAnError) {
 
 // The documented rule (learner_order.h) on a fixed table: achievable (share >= 0.1)
 // first, then smaller planner |d|, then the planner's order.
+// What a job's work caps count (learnability_config.h) is an upper bound of what the
+// measurement spends, and not a loose one.
+TEST(LearnabilityTest, SimStepEstimateBoundsTheMeasurement) {
+  World w;
+  for (const char* source : {kHoldBonus, kConstant, "off_track ? -1 : 1 - abs(d)"}) {
+    auto l = Measure(Reward(source), w.env, w.mcts, 0, 3, w.config);
+    ASSERT_TRUE(l.has_value()) << l.error().message;
+    const double estimate = LearnabilitySimSteps(w.config, w.mcts.iterations, w.mcts.depth, 3);
+    EXPECT_GE(estimate, static_cast<double>(l->sim_steps)) << source;
+    EXPECT_LE(estimate, 10.0 * static_cast<double>(l->sim_steps)) << source;
+  }
+  // Capped at the ranking's tracks, as Measure is.
+  EXPECT_EQ(LearnabilitySimSteps(w.config, 200, 2, 1) * 3, LearnabilitySimSteps(w.config, 200, 2, 3));
+}
+
+// A job's stop flag is read before each candidate's measurement.
+TEST(LearnabilityTest, AttachStopsBeforeTheNextCandidateOnceCancelled) {
+  World w;
+  mcts::RankConfig rc;
+  rc.env = w.env;
+  rc.env.max_steps = 20;
+  rc.mcts = w.mcts;
+  rc.tracks = 2;
+  rc.threads = 1;
+  rc.references = false;
+  const std::vector<LearnabilityCandidate> learn = {{"hold", Reward(kHoldBonus)}, {"flat", Reward(kConstant)}};
+  auto report = mcts::Rank({{"hold", learn[0].reward}, {"flat", learn[1].reward}}, rc);
+  ASSERT_TRUE(report.has_value()) << report.error().message;
+  std::atomic<bool> cancel{true};
+  nlohmann::json stopped = mcts::ToJson(*report, false);
+  const Status s = AttachLearnability(stopped, *report, learn, w.config, &cancel);
+  ASSERT_FALSE(s.has_value());
+  EXPECT_EQ(s.error().kind, ErrorKind::kCancelled);
+  for (const auto& row : stopped.at("ranking")) EXPECT_FALSE(row.contains("learnability"));
+  cancel = false;
+  nlohmann::json done = mcts::ToJson(*report, false);
+  ASSERT_TRUE(AttachLearnability(done, *report, learn, w.config, &cancel).has_value());
+  for (const auto& row : done.at("ranking")) EXPECT_TRUE(row.contains("learnability")) << row.dump();
+}
+
 TEST(LearnerOrderTest, RuleGivesDocumentedOrder) {
   std::vector<LearnerRow> rows = {
       {"loose", 1.0, 0.40, 1},     // the planner's best on steps, but it drifts

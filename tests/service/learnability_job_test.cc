@@ -2,16 +2,20 @@
 // the result carries the same learnability axis as `rank --learnability` computes with
 // learnability::AttachLearnability on the same config and seeds; the key is in the
 // normalised config only when true; a non-boolean is a 422 naming the field; a ladder
-// job carries the axis too.
+// job carries the axis too; so do gate jobs (on their two-row ranking) and ladder study
+// jobs (on the speed ladder's ranking), through the same function as the CLI's.
 #include <gtest/gtest.h>
 
 #include <memory>
 #include <vector>
 
 #include "baselines/reference_policies.h"
+#include "experiments/ranking_agreement/ladder_study.h"
+#include "gate/gate.h"
 #include "learnability/rank_axis.h"
 #include "mcts/rank.h"
 #include "reward/compiled_reward.h"
+#include "service/jobs/learnability_axis.h"
 #include "tests/service/test_server.h"
 
 namespace ra::service {
@@ -137,6 +141,115 @@ TEST(LearnabilityJob, LadderJobCarriesTheAxis) {
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_EQ(WithoutCpu(result["ranking"][i]["learnability"]), WithoutCpu(local["ranking"][i]["learnability"]));
   }
+}
+
+std::shared_ptr<const reward::CompiledReward> Compiled(const char* source) {
+  auto compiled = reward::Compile(source);
+  EXPECT_TRUE(compiled) << source;
+  return compiled ? std::make_shared<const reward::CompiledReward>(std::move(*compiled)) : nullptr;
+}
+
+// The axis's rows, predicted order and config against a local measurement's.
+void ExpectSameAxis(const json& got, const json& local) {
+  ASSERT_TRUE(local.is_object());
+  ASSERT_EQ(got["ranking"].size(), local["ranking"].size()) << got.dump();
+  for (std::size_t i = 0; i < local["ranking"].size(); ++i) {
+    EXPECT_EQ(got["ranking"][i]["name"], local["ranking"][i]["name"]);
+    ASSERT_TRUE(got["ranking"][i].contains("learnability")) << got["ranking"][i].dump();
+    EXPECT_EQ(WithoutCpu(got["ranking"][i]["learnability"]), WithoutCpu(local["ranking"][i]["learnability"]));
+  }
+  EXPECT_EQ(got["predicted_learner_order"], local["predicted_learner_order"]);
+  EXPECT_EQ(got["learner_order_rule"], local["learner_order_rule"]);
+  EXPECT_EQ(got["learnability_config"], local["learnability_config"]);
+}
+
+void ExpectRefused(httplib::Client& c, const json& body) {
+  auto r = c.Post("/v1/jobs", body.dump(), "application/json");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 422) << r->body;
+  EXPECT_EQ(testing::Json(r)["error"].value("field", ""), "learnability") << r->body;
+}
+
+TEST(LearnabilityJob, GateJobCarriesTheAxisOfItsRanking) {
+  testing::TestServer s;
+  auto c = s.Client();
+  const json body = {{"kind", "gate"},
+                     {"candidate", {{"name", "center"}, {"source", kCenter}}},
+                     {"baseline", {{"name", "survive"}, {"source", kSurvive}}},
+                     {"tracks", {{"seed", 0}, {"count", 2}}},
+                     {"mcts", {{"iterations", 20}}},
+                     {"env", {{"max_steps", 60}}},
+                     {"learnability", true}};
+  const json job = testing::WaitForJob(c, testing::SubmitJob(c, body).value("id", ""));
+  ASSERT_EQ(job.value("state", ""), "succeeded") << job.dump();
+  EXPECT_EQ(job["config"]["learnability"], true);
+  ASSERT_TRUE(job["result"].contains("verdict")) << job["result"].dump();
+
+  json gate_keys = job["config"];
+  for (const char* k : {"kind", "rewards", "learnability"}) gate_keys.erase(k);
+  auto config = gate::GateConfigFromJson(gate_keys);
+  ASSERT_TRUE(config) << config.error().message;
+  config->rank.threads = 1;
+  auto report = gate::RunGate({"center", Compiled(kCenter)}, {"survive", Compiled(kSurvive)}, *config);
+  ASSERT_TRUE(report) << report.error().message;
+  ASSERT_NE(report->ranked, nullptr);
+  auto local = LearnabilityAxis(*report->ranked, {{"candidate", Compiled(kCenter)}, {"baseline", Compiled(kSurvive)}});
+  ASSERT_TRUE(local) << local.error().message;
+  ExpectSameAxis(job["result"], *local);
+
+  json plain = body;
+  plain.erase("learnability");
+  const json without = testing::WaitForJob(c, testing::SubmitJob(c, plain).value("id", ""));
+  ASSERT_EQ(without.value("state", ""), "succeeded") << without.dump();
+  EXPECT_FALSE(without["config"].contains("learnability"));
+  EXPECT_FALSE(without["result"].contains("predicted_learner_order"));
+  for (const json& bad : {json(1), json("yes")}) {
+    json b = body;
+    b["learnability"] = bad;
+    ExpectRefused(c, b);
+  }
+}
+
+TEST(LearnabilityJob, LadderStudyJobCarriesTheAxisAtItsBaseConfig) {
+  testing::TestServer s;
+  auto c = s.Client();
+  const json study = {{"speed_ladder", {{"axis", "speed"}, {"levels", {10, 20}}}},
+                      {"budget_ladder", {{"axis", "iterations"}, {"levels", {5, 10}}}},
+                      {"dqn_checkpoints", {1000, 2000}},
+                      {"tracks", {{"seed", 0}, {"count", 2}}},
+                      {"dqn_steps", 1000},
+                      {"train_seeds", 2},
+                      {"iterations", 10},
+                      {"max_steps", 30},
+                      {"bootstrap", 100}};
+  const json body = {{"kind", "study"},
+                     {"rewards", {{{"name", "survive"}, {"source", kSurvive}}, {{"name", "center"}, {"source", kCenter}}}},
+                     {"study", study},
+                     {"learnability", true}};
+  const json job = testing::WaitForJob(c, testing::SubmitJob(c, body).value("id", ""));
+  ASSERT_EQ(job.value("state", ""), "succeeded") << job.dump();
+  EXPECT_EQ(job["config"]["learnability"], true);
+  const json& result = job["result"];
+  ASSERT_TRUE(result.contains("rollouts")) << "the study's own results are still there";
+  ASSERT_TRUE(result.contains("learnability")) << result.dump();
+
+  auto args = experiments::LadderStudyArgsFromJson(job["config"]["study"]);
+  ASSERT_TRUE(args) << args.error().message;
+  mcts::RankConfig rc = experiments::StudyRankConfig(*args, mcts::RolloutPolicy::kRandom, false);
+  rc.threads = 1;
+  auto report = mcts::Rank({{"survive", Compiled(kSurvive)}, {"center", Compiled(kCenter)}}, rc);
+  ASSERT_TRUE(report) << report.error().message;
+  auto local = LearnabilityAxis(*report, {{"survive", Compiled(kSurvive)}, {"center", Compiled(kCenter)}});
+  ASSERT_TRUE(local) << local.error().message;
+  ExpectSameAxis(result["learnability"], *local);
+
+  json bad = body;
+  bad["learnability"] = "true";
+  ExpectRefused(c, bad);
+  // The predictive-validity study measures learnability always: the flag is refused.
+  json predictive = body;
+  predictive["study"] = {{"kind", "predictive-validity"}, {"speeds", {10, 20}}};
+  ExpectRefused(c, predictive);
 }
 
 }  // namespace
