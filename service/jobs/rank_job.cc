@@ -127,7 +127,7 @@ class RankKind final : public JobKind {
 
   Status DeclareWork(const nlohmann::json& config, JobWork& work) const override {
     RA_ASSIGN_OR_RETURN(auto rank, mcts::RankConfigFromJson(EngineConfig(config)));
-    work.rankings.push_back({rank, static_cast<int>(config.at("rewards").size()), 1, "", false});
+    work.rankings.push_back({rank, static_cast<int>(config.at("rewards").size()), 1, "", LearnabilityWanted(config)});
     return {};
   }
 
@@ -149,7 +149,7 @@ class RankKind final : public JobKind {
     if (LearnabilityWanted(ctx.config) && !ctx.control.Cancelled()) {
       std::vector<learnability::LearnabilityCandidate> learn;
       for (const auto& cand : candidates) learn.push_back({cand.name, cand.reward});
-      RA_TRY(learnability::AttachLearnability(out.result, report, learn, {}));
+      RA_TRY(learnability::AttachLearnability(out.result, report, learn, {}, ctx.control.cancel));
       for (const auto& row : out.result.at("ranking")) {
         if (row.contains("learnability")) out.sim_steps += row["learnability"].at("sim_steps").get<std::int64_t>();
       }

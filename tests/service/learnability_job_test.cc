@@ -3,7 +3,8 @@
 // learnability::AttachLearnability on the same config and seeds; the key is in the
 // normalised config only when true; a non-boolean is a 422 naming the field; a ladder
 // job carries the axis too; so do gate jobs (on their two-row ranking) and ladder study
-// jobs (on the speed ladder's ranking), through the same function as the CLI's.
+// jobs (on the speed ladder's ranking), through the same function as the CLI's; a rank
+// job's admission counts the measurement's simulator steps.
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -15,7 +16,10 @@
 #include "learnability/rank_axis.h"
 #include "mcts/rank.h"
 #include "reward/compiled_reward.h"
+#include "learnability/learnability_config.h"
 #include "service/jobs/learnability_axis.h"
+#include "service/jobs/work_caps.h"
+#include "tests/service/server_process.h"
 #include "tests/service/test_server.h"
 
 namespace ra::service {
@@ -250,6 +254,36 @@ TEST(LearnabilityJob, LadderStudyJobCarriesTheAxisAtItsBaseConfig) {
   json predictive = body;
   predictive["study"] = {{"kind", "predictive-validity"}, {"speeds", {10, 20}}};
   ExpectRefused(c, predictive);
+}
+
+// A --max-sim-steps the ranking alone fits under: the learnability measurement tips the
+// same rank job over it, and the refusal says so.
+TEST(LearnabilityJob, RankJobAdmissionCountsTheMeasurement) {
+  json engine = LearnJob();
+  for (const char* k : {"kind", "rewards", "analysis", "learnability"}) engine.erase(k);
+  auto rank = mcts::RankConfigFromJson(engine);
+  ASSERT_TRUE(rank) << rank.error().message;
+  const double ranking = RankSimSteps(*rank, 2);
+  const double learn =
+      2 * learnability::LearnabilitySimSteps({}, rank->mcts.iterations, rank->mcts.depth, rank->tracks);
+  ASSERT_GT(learn, 0);
+  const double cap = ranking + learn / 2;
+  testing::TempDir dir;
+  testing::ServerProcess server(dir.File("s.db"), dir.File("server.log"),
+                                {"--workers", "1", "--max-sim-steps", std::to_string(cap)});
+  ASSERT_GT(server.port(), 0);
+  httplib::Client c("127.0.0.1", server.port());
+  auto refused = c.Post("/v1/jobs", LearnJob().dump(), "application/json");
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->status, 422) << refused->body;
+  const json error = testing::Json(refused)["error"];
+  EXPECT_EQ(error.value("code", ""), "over_limit") << refused->body;
+  EXPECT_NE(error.value("message", "").find("measuring learnability"), std::string::npos) << refused->body;
+  json plain = LearnJob();
+  plain.erase("learnability");
+  auto accepted = c.Post("/v1/jobs", plain.dump(), "application/json");
+  ASSERT_TRUE(accepted);
+  EXPECT_EQ(accepted->status, 202) << accepted->body;
 }
 
 }  // namespace
