@@ -726,10 +726,38 @@
     return [h('h3', {}, `Ladder over ${ladder.axis}`), ...ladderTable(ladder), fig];
   }
 
+  // The study's SVG artifacts, each captioned by `describe(name)`.
+  function studyPlots(job, describe) {
+    const plots = h('div', { id: 'study-plots' });
+    api('GET', `/v1/jobs/${encodeURIComponent(job.id)}/artifacts`).then(({ data }) => {
+      ((data && data.artifacts) || []).filter((a) => a.content_type === 'image/svg+xml').forEach((a) => plots.append(
+        plotFigure(`/v1/artifacts/${encodeURIComponent(a.id)}`, describe(a.name), `${a.name}.`)));
+    }).catch(() => {});
+    return plots;
+  }
+
+  // A predictive-validity study (docs/learnability.md): per column (a level or the areas)
+  // each predictor's Kendall τ-b with its CI against the trained agents, and its cost.
+  function predictiveSection(job) {
+    const r = job.result || {};
+    const ci = (x) => (Array.isArray(x) ? `[${fixed(x[0], 2)}, ${fixed(x[1], 2)}]` : '—');
+    const body = h('tbody');
+    (r.columns || []).forEach((c) => Object.entries(c.predictors || {}).forEach(([name, p]) => body.append(
+      h('tr', {}, h('td', {}, `${c.label} (${c.target})`), h('th', { scope: 'row' }, name),
+        h('td', {}, fixed(p.tau, 2)), h('td', {}, ci(p.tau_ci95)), h('td', {}, fixed(p.cpu_s, 2))))));
+    const head = ['Column', 'Predictor', 'τ-b', '95 % CI', 'CPU-s per reward'];
+    const table = h('table', { class: 'result', id: 'study-table' },
+      h('caption', {}, 'How well each predictor orders the rewards as trained agents do (bootstrap over rewards)'),
+      h('thead', {}, h('tr', {}, head.map((c) => h('th', { scope: 'col' }, c)))), body);
+    const plots = studyPlots(job, (name) => `${name}: the combined rule's predicted rank against the trained agents' rank`);
+    return [h('h3', {}, 'Predictive validity'), table, plots];
+  }
+
   // A study job: Kendall's τ-b between the MCTS and DQN orders per level and on the areas,
   // for each rollout policy, and the study's SVGs (artifacts).
   function studySection(job) {
     const r = job.result || {};
+    if (r.study === 'predictive-validity') return predictiveSection(job);
     const ci = (t) => (Array.isArray(t.tau_orders_ci95) ? `[${fixed(t.tau_orders_ci95[0], 2)}, ${fixed(t.tau_orders_ci95[1], 2)}]` : '—');
     const order = (names) => (Array.isArray(names) ? names.join(' > ') : '—');
     const row = (rollout, what, t) => h('tr', {}, h('td', {}, rollout), h('th', { scope: 'row' }, what),
@@ -744,12 +772,7 @@
     const table = h('table', { class: 'result', id: 'study-table' },
       h('caption', {}, 'Agreement of the MCTS order with the trained agents\' order (bootstrap over tracks and seeds)'),
       h('thead', {}, h('tr', {}, head.map((c) => h('th', { scope: 'col' }, c)))), body);
-    const plots = h('div', { id: 'study-plots' });
-    api('GET', `/v1/jobs/${encodeURIComponent(job.id)}/artifacts`).then(({ data }) => {
-      ((data && data.artifacts) || []).filter((a) => a.content_type === 'image/svg+xml').forEach((a) => plots.append(
-        plotFigure(`/v1/artifacts/${encodeURIComponent(a.id)}`,
-          `${a.name}: mean normalised steps per level, MCTS solid with a CI band, DQN dashed`, `${a.name}.`)));
-    }).catch(() => {});
+    const plots = studyPlots(job, (name) => `${name}: mean normalised steps per level, MCTS solid with a CI band, DQN dashed`);
     return [h('h3', {}, 'Ranking agreement'), table, plots];
   }
 
