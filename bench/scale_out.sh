@@ -12,7 +12,8 @@
 # job whole on one worker, the pre-task behaviour); RA_BENCH_KIND=study times study jobs
 # instead (the five paper rewards, 2 speeds, 2 training seeds: 30 DQN agents of 10–20 k
 # steps, each a task, beside the MCTS ladders' episode tasks).
-# Only the throughput part: RA_BENCH_CLAIMS=0.
+# Only the throughput part: RA_BENCH_CLAIMS=0. RA_BENCH_LOGS=DIR keeps the server's and
+# workers' logs there (bench/scale_out_timeline.py reads them).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(dirname "$here")
@@ -29,6 +30,7 @@ work=$(mktemp -d /tmp/ra-bench.XXXXXX)
 pids=()
 cleanup() {
   for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done
+  if [ -n "${RA_BENCH_LOGS:-}" ]; then mkdir -p "$RA_BENCH_LOGS" && cp "$work"/*.log "$RA_BENCH_LOGS"/ 2>/dev/null || true; fi
   bash "$root/tests/pg/pg_cluster.sh" stop "$work/pg" || true
   rm -rf "$work"
 }
@@ -37,6 +39,7 @@ bash "$root/tests/pg/pg_cluster.sh" start "$work/pg"
 [ -f "$work/pg/url" ] || { echo "no PostgreSQL: $(cat "$work/pg/unavailable")"; exit 1; }
 base=$(cat "$work/pg/url")
 admin=${base%/*}/postgres
+# Outside the timed part only: an interpreter start costs 0.1-0.5 s of CPU here.
 json() { python3 -c "import json,sys; d=json.load(sys.stdin); print(eval(sys.argv[1]))" "$1"; }
 psql_bin=$(. "$work/pg/cluster.env"; echo "$bin/psql")
 
@@ -71,41 +74,43 @@ run_batch() {
     fi
     list+=("$(curl -sS "$api/v1/jobs" -H 'Content-Type: application/json' -d "$body" | json 'd["id"]')")
   done
-  local start end workers=()
+  local job_cpu=candidate_cpu_s start end cpu workers=()
+  [ "$kind" = study ] && job_cpu=compute.total_cpu_s
+  # One waiter for the batch, set up before the clock starts (bench/wait_jobs.py).
+  python3 "$here/wait_jobs.py" "$api" "$work/waiter$n.ready" "$job_cpu" "${list[@]}" >"$work/waiter$n.out" &
+  local waiter=$!
+  pids+=($waiter)
+  until [ -f "$work/waiter$n.ready" ]; do sleep 0.05; done
   start=$(date +%s.%N)
   for w in $(seq "$n"); do
     "$ra" worker --db "$url" --worker-id "bench-$w" --job-threads 1 --task-size "$task_size" --log-level info >"$work/worker$n-$w.log" 2>&1 &
     workers+=($!)
     pids+=($!)
   done
-  local cpu=0
-  for id in "${list[@]}"; do
-    local body=""
-    until [ "$(echo "$body" | json 'd.get("state")' 2>/dev/null)" = succeeded ]; do
-      body=$(curl -sS "$api/v1/jobs/$id?wait=30")
-      case $(echo "$body" | json 'd["state"]') in failed|cancelled) echo "job $id failed: $body" >&2; exit 1 ;; esac
-    done
-    local job_cpu='d["result"]["candidate_cpu_s"]'
-    [ "$kind" = study ] && job_cpu='d["result"]["compute"]["total_cpu_s"]'
-    cpu=$(python3 -c "print($cpu + $(echo "$body" | json "$job_cpu"))")
-  done
-  end=$(date +%s.%N)
+  wait "$waiter" || { echo "a job of batch $n did not succeed" >&2; exit 1; }
+  read -r end cpu < "$work/waiter$n.out"
+  echo "start $start end $end" >> "$work/marks$n.log"
+  # The worker processes' own CPU (user + system, clock ticks), the store's share included.
+  local ticks=0
+  for w in "${workers[@]}"; do ticks=$((ticks + $(awk '{print $14 + $15}' "/proc/$w/stat"))); done
   for w in "${workers[@]}"; do kill -TERM "$w"; done
   kill -TERM "$server"
   grep -h "event=job_end" "$work"/worker"$n"-*.log | sed "s/^.*event=job_end/  job_end/" >&2 || true
-  python3 -c "print(f'{$end - $start:.2f} {$cpu:.2f}')" > "$work/batch$n"
+  python3 -c "print(f'{$end - $start:.2f} {$cpu:.2f} {$ticks / $(getconf CLK_TCK):.2f}')" > "$work/batch$n"
 }
 
 echo "kind=$kind jobs=$jobs tracks=$tracks task_size=$task_size; load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 run_batch 1
 run_batch 2
-read -r wall1 cpu1 < "$work/batch1"
-read -r wall2 cpu2 < "$work/batch2"
-python3 - "$jobs" "$wall1" "$cpu1" "$wall2" "$cpu2" <<'PY'
+read -r wall1 cpu1 proc1 < "$work/batch1"
+read -r wall2 cpu2 proc2 < "$work/batch2"
+python3 - "$jobs" "$wall1" "$cpu1" "$proc1" "$wall2" "$cpu2" "$proc2" <<'PY'
 import sys
-jobs, w1, c1, w2, c2 = int(sys.argv[1]), *map(float, sys.argv[2:])
-print(f"throughput 1 worker : {jobs} jobs in {w1:.2f} s wall = {jobs / w1:.3f} jobs/s, {c1:.2f} CPU-s in the jobs")
-print(f"throughput 2 workers: {jobs} jobs in {w2:.2f} s wall = {jobs / w2:.3f} jobs/s, {c2:.2f} CPU-s in the jobs")
+jobs, w1, c1, p1, w2, c2, p2 = int(sys.argv[1]), *map(float, sys.argv[2:])
+print(f"throughput 1 worker : {jobs} jobs in {w1:.2f} s wall = {jobs / w1:.3f} jobs/s, {c1:.2f} CPU-s in the jobs,"
+      f" {p1:.2f} CPU-s in the worker process")
+print(f"throughput 2 workers: {jobs} jobs in {w2:.2f} s wall = {jobs / w2:.3f} jobs/s, {c2:.2f} CPU-s in the jobs,"
+      f" {p2:.2f} CPU-s in the worker processes")
 print(f"ratio 2 vs 1 workers: {w1 / w2:.2f}x")
 PY
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -137,8 +137,12 @@ Status Connection::Script(const std::string& sql) {
 Transaction::~Transaction() {
   if (open_) (void)c_.Script("ROLLBACK");
 }
-Status Transaction::Begin() {
-  if (auto s = c_.Script("BEGIN"); !s) return s;
+Status Transaction::Begin(Durability durability) {
+  // A later durable commit flushes the WAL up to itself, so whatever it was built on (a
+  // job's outcome on its tasks' results) is on disk with it.
+  const char* sql =
+      durability == Durability::kDurable ? "BEGIN" : "BEGIN; SET LOCAL synchronous_commit TO OFF";
+  if (auto s = c_.Script(sql); !s) return s;
   open_ = true;
   return {};
 }

@@ -95,12 +95,18 @@ class Connection {
   PGconn* conn_;
 };
 
+// What a committed transaction may lose if the database crashes (not on a clean restart).
+enum class Durability {
+  kDurable,       // nothing: COMMIT waits for the WAL flush
+  kRecomputable,  // its last fraction of a second: what it writes can be redone (docs/scale-out.md)
+};
+
 // BEGIN … COMMIT; rolls back unless Commit() succeeded.
 class Transaction {
  public:
   explicit Transaction(Connection& c) : c_(c) {}
   ~Transaction();
-  Status Begin();
+  Status Begin(Durability durability = Durability::kDurable);
   Status Commit();
 
  private:

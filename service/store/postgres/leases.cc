@@ -121,10 +121,15 @@ class Leases final : public JobLeases {
 
   Result<bool> UpdateProgress(std::string_view id, double progress, std::optional<double> eta_s) override {
     return Run(pool_, [&](Connection& c) -> Result<bool> {
+      // Advisory, and rewritten a moment later: no need to wait for the WAL flush (db.h).
+      Transaction tx(c);
+      RA_TRY(tx.Begin(Durability::kRecomputable));
       RA_PG_TRY(q, c.Exec("UPDATE jobs SET progress = $1::DOUBLE PRECISION, eta_s = $2::DOUBLE PRECISION,"
                           " updated_at = $3 WHERE id = $4 AND state = 'running' RETURNING cancel_requested",
                           {Real(std::clamp(progress, 0.0, 1.0)), OptionalReal(eta_s), Text(NowRfc3339()), Text(id)}));
-      return q->Count() == 1 && q->Int(0, 0) != 0;
+      const bool cancel = q->Count() == 1 && q->Int(0, 0) != 0;
+      RA_TRY(tx.Commit());
+      return cancel;
     });
   }
 

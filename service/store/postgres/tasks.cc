@@ -1,6 +1,9 @@
 // TaskQueue on PostgreSQL. A claim's statement locks a claimable row with FOR UPDATE SKIP
 // LOCKED, so claimers on many hosts pass each other instead of queueing on one row; what
-// a lapsed lease does is LapsedTaskRule (job_rules.h).
+// a lapsed lease does is LapsedTaskRule (job_rules.h). A claim, a renewal and a finish
+// commit without waiting for the WAL flush (Durability::kRecomputable): one lost in a
+// database crash only makes the task run again — its lease lapses, or it is queued — and
+// the result is the same; the job's own outcome is written durably (docs/scale-out.md).
 #include <nlohmann/json.hpp>
 
 #include "service/store/job_rules.h"
@@ -53,7 +56,7 @@ class Tasks final : public TaskQueue {
   Result<std::optional<TaskRecord>> ClaimTask(const TaskClaim& claim) override {
     return Run(pool_, [&](Connection& c) -> Result<std::optional<TaskRecord>> {
       Transaction tx(c);
-      RA_TRY(tx.Begin());
+      RA_TRY(tx.Begin(Durability::kRecomputable));
       RA_TRY(ReleaseLapsed(c, claim.max_attempts));
       // The oldest running job with a queued task, and its first task no other claimer
       // has locked: running jobs in seq order, each one's queue through (job_id, state, seq).
@@ -77,6 +80,8 @@ class Tasks final : public TaskQueue {
   Result<LeaseStatus> RenewTaskLease(std::string_view job_id, std::string_view key, std::string_view owner,
                                      double lease_s) override {
     return Run(pool_, [&](Connection& c) -> Result<LeaseStatus> {
+      Transaction tx(c);
+      RA_TRY(tx.Begin(Durability::kRecomputable));
       RA_PG_TRY(q, c.Exec(std::string("UPDATE tasks t SET lease_expires_ms = ") + kNowMs +
                               " + $1::BIGINT FROM jobs j WHERE j.id = t.job_id AND t.job_id = $2 AND t.key = $3"
                               " AND t.state = 'running' AND t.owner = $4"
@@ -85,17 +90,20 @@ class Tasks final : public TaskQueue {
       LeaseStatus out;
       out.held = q->Count() == 1;
       out.cancel_requested = out.held && q->Int(0, 0) != 0;
+      RA_TRY(tx.Commit());
       return out;
     });
   }
 
   Status FinishTask(std::string_view job_id, std::string_view key, bool ok, const std::string& text) override {
     return Run(pool_, [&](Connection& c) -> Status {
+      Transaction tx(c);
+      RA_TRY(tx.Begin(Durability::kRecomputable));
       RA_TRY(c.Exec(std::string("UPDATE tasks SET state = $1, ") + (ok ? "result" : "error") +
                         " = $2, owner = NULL, lease_expires_ms = NULL"
                         " WHERE job_id = $3 AND key = $4 AND state IN ('queued', 'running')",
                     {Text(ok ? "done" : "failed"), Text(text), Text(job_id), Text(key)}));
-      return {};
+      return tx.Commit();
     });
   }
 
