@@ -4,38 +4,13 @@
 #include <chrono>
 #include <optional>
 
+#include "service/api/long_poll_rechecks.h"
 #include "service/http/request_json.h"
 
 namespace ra::service {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-constexpr auto kStoreRecheck = std::chrono::milliseconds(250);
-constexpr auto kNearEndRecheck = std::chrono::milliseconds(20);
-constexpr auto kNearEndSpan = std::chrono::seconds(2);
-
-// When to read the store again for a job another process may finish: every 250 ms, but
-// sooner once its ETA says it is about to end — half the ETA, at least 20 ms; at progress
-// 1 (only the job's finishing step is left, ETA 0) that is 20 ms — so a short job's end is
-// seen within tens of ms rather than up to 250 ms. The quick reads last at most 2 s per
-// poll, so a stalled job with a small ETA costs a hundred reads, not 50 a second for good.
-class Rechecks {
- public:
-  Clock::duration Next(const JobRecord& job) {
-    using Ms = std::chrono::duration<double, std::milli>;
-    if (job.state != JobState::kRunning || !job.eta_s) return kStoreRecheck;
-    const auto now = Clock::now();
-    if (!near_end_since_) near_end_since_ = now;
-    if (now - *near_end_since_ > kNearEndSpan) return kStoreRecheck;
-    const Ms wait = std::clamp(Ms(*job.eta_s * 500.0), Ms(kNearEndRecheck), Ms(kStoreRecheck));
-    if (wait >= Ms(kStoreRecheck)) near_end_since_.reset();
-    return std::chrono::duration_cast<Clock::duration>(wait);
-  }
-
- private:
-  std::optional<Clock::time_point> near_end_since_;  // the first read that chose a quick one
-};
 
 // Counts this request as a long poll while alive; refuses when too many already wait.
 class LongPollSlot {
@@ -65,7 +40,7 @@ Result<WaitedJob> WaitForJob(ServiceContext& ctx, const HttpRequest& req, const 
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait_s));
   std::optional<LongPollSlot> slot;
   if (wait_s > 0) slot.emplace(ctx);
-  Rechecks rechecks;
+  LongPollRechecks rechecks;
   for (;;) {
     const auto seen = ctx.events.Version();  // read before the job: no lost wake-up
     RA_ASSIGN_OR_RETURN(auto job, ctx.store.GetJob(id));
@@ -73,10 +48,9 @@ Result<WaitedJob> WaitForJob(ServiceContext& ctx, const HttpRequest& req, const 
         ctx.events.ShuttingDown()) {
       return WaitedJob{std::move(job), slot.has_value() && !slot->granted()};
     }
-    // Events are bumped by this server's own workers only; a worker in another process
-    // that shares the store (`rewardaudit worker` on another host, against PostgreSQL)
-    // finishes jobs without telling us, so look at the store again every so often.
-    ctx.events.WaitChange(seen, std::min(deadline, Clock::now() + rechecks.Next(job)));
+    // Events come from this server's own workers only: look at the store again too.
+    const auto now = Clock::now();
+    ctx.events.WaitChange(seen, std::min(deadline, now + rechecks.Next(job, now)));
   }
 }
 
