@@ -33,7 +33,6 @@ def events(path):
 
 
 def batch(log_dir, n):
-    marks = dict(l.split()[0:2] for l in open(os.path.join(log_dir, f"marks{n}.log")) if l.startswith("start"))
     with open(os.path.join(log_dir, f"marks{n}.log")) as f:
         start, end = next(map(float, l.split()[1::2]) for l in f if l.startswith("start"))
     workers = {p: events(p) for p in sorted(glob.glob(os.path.join(log_dir, f"worker{n}-*.log")))}
@@ -46,6 +45,7 @@ def batch(log_dir, n):
     last_job_end = max(t for evs in workers.values() for t, ev, _ in evs if ev == "job_end")
     print(f"{n} worker(s): wall {end - start:.2f} s; start-up {first_up - start:.2f} s;"
           f" last job's end seen {end - last_job_end:.3f} s after it")
+    busy_total = 0.0
     for path, evs in workers.items():
         tasks = coord = 0.0
         job_start = {}
@@ -66,13 +66,17 @@ def batch(log_dir, n):
         print(f"  {os.path.basename(path)}: tasks {tasks:.2f} s, coordinator steps {coord:.2f} s,"
               f" between them {busy_until - up - tasks - coord:.2f} s, idle at the end {end - busy_until:.2f} s"
               f" (of {span:.2f} s)")
+        busy_total += tasks + coord
+    busy = busy_total / (len(workers) * (end - start))
+    print(f"  busy fraction {busy:.3f}")
+    return busy
 
 
 def main():
     log_dir = sys.argv[1]
-    for n in (1, 2):
-        if os.path.exists(os.path.join(log_dir, f"marks{n}.log")):
-            batch(log_dir, n)
+    busy = {n: batch(log_dir, n) for n in (1, 2) if os.path.exists(os.path.join(log_dir, f"marks{n}.log"))}
+    if len(busy) == 2:
+        print(f"ratio the queue allows on an idle machine: {2 * busy[2] / busy[1]:.2f}x")
 
 
 if __name__ == "__main__":
