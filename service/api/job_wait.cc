@@ -4,14 +4,13 @@
 #include <chrono>
 #include <optional>
 
+#include "service/api/long_poll_rechecks.h"
 #include "service/http/request_json.h"
 
 namespace ra::service {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-constexpr auto kStoreRecheck = std::chrono::milliseconds(250);
 
 // Counts this request as a long poll while alive; refuses when too many already wait.
 class LongPollSlot {
@@ -41,6 +40,7 @@ Result<WaitedJob> WaitForJob(ServiceContext& ctx, const HttpRequest& req, const 
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait_s));
   std::optional<LongPollSlot> slot;
   if (wait_s > 0) slot.emplace(ctx);
+  LongPollRechecks rechecks;
   for (;;) {
     const auto seen = ctx.events.Version();  // read before the job: no lost wake-up
     RA_ASSIGN_OR_RETURN(auto job, ctx.store.GetJob(id));
@@ -48,10 +48,9 @@ Result<WaitedJob> WaitForJob(ServiceContext& ctx, const HttpRequest& req, const 
         ctx.events.ShuttingDown()) {
       return WaitedJob{std::move(job), slot.has_value() && !slot->granted()};
     }
-    // Events are bumped by this server's own workers only; a worker in another process
-    // that shares the store (`rewardaudit worker` on another host, against PostgreSQL)
-    // finishes jobs without telling us, so look at the store again every so often.
-    ctx.events.WaitChange(seen, std::min(deadline, Clock::now() + kStoreRecheck));
+    // Events come from this server's own workers only: look at the store again too.
+    const auto now = Clock::now();
+    ctx.events.WaitChange(seen, std::min(deadline, now + rechecks.Next(job, now)));
   }
 }
 
