@@ -137,6 +137,17 @@ Result<std::vector<experiments::StudyReward>> Rewards(const nlohmann::json& conf
   return out;
 }
 
+// The rewards' names, also appended to the study's spec list (its report names each one).
+template <class RewardList>
+std::vector<std::string> NamesInto(const RewardList& rewards, std::vector<std::string>& specs) {
+  std::vector<std::string> names;
+  for (const auto& r : rewards) {
+    names.push_back(r.name);
+    specs.push_back(r.name);
+  }
+  return names;
+}
+
 // The simulator steps of measuring every reward's learnability at the ladder study's base
 // config (its speed ladder's ranking config).
 double LadderLearnabilitySteps(const LadderStudyArgs& a, int rewards) {
@@ -148,11 +159,7 @@ Result<JobOutput> RunLadder(const JobContext& ctx, LadderStudyArgs a, bool learn
   a.threads = ctx.threads;
   a.command_line = "POST /v1/jobs {\"kind\": \"study\", …}";
   RA_ASSIGN_OR_RETURN(auto rewards, Rewards(ctx.config));
-  std::vector<std::string> names;
-  for (const auto& r : rewards) {
-    names.push_back(r.name);
-    a.specs.push_back(r.name);
-  }
+  const std::vector<std::string> names = NamesInto(rewards, a.specs);
   RA_ASSIGN_OR_RETURN(auto levels, experiments::StudyDqnLevels(a));
   experiments::LadderStudyExecutors executors;
   executors.cancel = ctx.control.cancel;
@@ -185,11 +192,7 @@ Result<JobOutput> RunPredictive(const JobContext& ctx, PredictiveArgs a) {
   a.threads = ctx.threads;
   a.command_line = "POST /v1/jobs {\"kind\": \"study\", \"study\": {\"kind\": \"predictive-validity\", …}}";
   RA_ASSIGN_OR_RETURN(auto rewards, Rewards(ctx.config));
-  std::vector<std::string> names;
-  for (const auto& r : rewards) {
-    names.push_back(r.name);
-    a.specs.push_back(r.name);
-  }
+  const std::vector<std::string> names = NamesInto(rewards, a.specs);
   experiments::PredictiveExecutors executors;
   executors.cancel = ctx.control.cancel;
   if (ctx.tasks != nullptr) {
