@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cli/cli_io.h"
+#include "cli/command_echo.h"
 #include "cli/experiment_predictive.h"
 #include "cli/command_registry.h"
 #include "cli/progress_bar.h"
@@ -241,14 +242,7 @@ CommandRegistrar experiment_command("experiment", [](CLI::App& app, CliContext& 
       ->delimiter(',');
   ra->add_option("--bootstrap", a->bootstrap, "Ladder study: bootstrap resamples for the tau intervals");
   ra->callback([a, &ctx, ra] {
-    a->speed.command_line = "rewardaudit experiment ranking-agreement";
-    for (const CLI::Option* o : ra->get_options()) {
-      if (o->count() == 0 || o->get_name() == "--help") continue;
-      a->speed.command_line += " " + o->get_name();
-      std::string joined;
-      for (const std::string& r : o->results()) joined += (joined.empty() ? "" : ",") + r;
-      a->speed.command_line += " " + joined;
-    }
+    a->speed.command_line = CommandLineOf(*ra, "rewardaudit experiment ranking-agreement");
     a->variants_given = ra->get_option("--dqn-variants")->count() > 0;
     ctx.exit_code = a->ladder.empty() ? RunExperiment(*a) : RunLadder(*a);
   });

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_io.h"
+#include "cli/command_echo.h"
 #include "cli/progress_bar.h"
 #include "cli/spec_files.h"
 #include "experiments/predictive_validity/predictive_study.h"
@@ -146,14 +147,7 @@ void AddPredictiveValidity(CLI::App& experiment, CliContext& ctx) {
                   "Take the trained agents from this results.json (same rewards and training config); "
                   "measure only planner and learnability");
   sub->callback([a, &ctx, sub] {
-    a->study.command_line = "rewardaudit experiment predictive-validity";
-    for (const CLI::Option* o : sub->get_options()) {
-      if (o->count() == 0 || o->get_name() == "--help") continue;
-      a->study.command_line += " " + o->get_name();
-      std::string joined;
-      for (const std::string& r : o->results()) joined += (joined.empty() ? "" : ",") + r;
-      if (o->get_expected_min() != 0) a->study.command_line += " " + joined;
-    }
+    a->study.command_line = CommandLineOf(*sub, "rewardaudit experiment predictive-validity");
     ctx.exit_code = pv::Run(*a);
   });
 }
