@@ -2,6 +2,10 @@
 // rows GT-25, GT-25b, GT-32 and GS-4…GS-7 of the hostile-input run — a gate whose work or
 // environment rank refuses was accepted — now get rank's 422, and every registered kind
 // is refused an oversized body through the same caps. In-process server, throw-away store.
+#include <string>
+#include <utility>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "service/jobs/job_kind.h"
@@ -161,6 +165,99 @@ TEST(SecurityAdmission, ACompareJobIsAdmittedThroughTheSharedCaps) {
   EXPECT_EQ(refused.error().code, "over_limit");
   EXPECT_NE(refused.error().message.find("--max-sim-steps"), std::string::npos) << refused.error().message;
   EXPECT_TRUE(AdmitWork(work, JobLimits{}, "compare"));
+}
+
+// Rows PV1–PV6: the predictive-validity study job (issue 25) and the learnability field
+// under hostile input. Each is refused with a 422 naming what is wrong, before any work.
+json Rewards(int n) {
+  json out = json::array();
+  for (int i = 0; i < n; ++i) out.push_back(Reward("r" + std::to_string(i), "1-abs(d)*" + std::to_string(i + 1)));
+  return out;
+}
+json Predictive(int rewards, json study) {
+  study["kind"] = "predictive-validity";
+  return {{"kind", "study"}, {"rewards", Rewards(rewards)}, {"study", std::move(study)}};
+}
+
+TEST(SecurityAdmission, PV1_ThePredictiveStudyAtEveryFieldsMaximumIsOverTheWorkCaps) {
+  TestServer s;
+  auto c = s.Client();
+  const Answer a = Submit(c, Predictive(64, {{"speeds", {10, 20, 30, 40, 50, 60, 70, 80}},
+                                            {"tracks", {{"seed", 0}, {"count", 1000}}},
+                                            {"dqn_steps", 2000000}, {"train_seeds", 20},
+                                            {"iterations", 20000}, {"depth", 1000}, {"max_steps", 10000}}));
+  EXPECT_EQ(a.status, 422) << a.message;
+  EXPECT_EQ(a.code, "over_limit") << a.message;
+  EXPECT_NE(a.message.find("--max-"), std::string::npos) << a.message;
+}
+
+TEST(SecurityAdmission, PV2_AnUnknownOrNonStringStudyKindNamesStudyKind) {
+  TestServer s;
+  auto c = s.Client();
+  for (const json& kind : {json("predictive"), json(7), json(nullptr), json::array({"predictive-validity"})}) {
+    const Answer a = Submit(c, {{"kind", "study"}, {"rewards", Rewards(2)}, {"study", {{"kind", kind}}}});
+    EXPECT_EQ(a.status, 422) << kind.dump() << ": " << a.message;
+    EXPECT_EQ(a.field, "study.kind") << kind.dump() << ": " << a.message;
+  }
+}
+
+TEST(SecurityAdmission, PV3_MoreRewardsThanTheStudyCapAreRefused) {
+  TestServer s;
+  auto c = s.Client();
+  const Answer a = Submit(c, Predictive(65, json::object()));
+  EXPECT_EQ(a.status, 422) << a.message;
+  EXPECT_EQ(a.field, "rewards") << a.message;
+  // The ladder study keeps its own, smaller cap.
+  const Answer ladder =
+      Submit(c, {{"kind", "study"}, {"rewards", Rewards(17)}, {"study", {{"speed_ladder", {{"axis", "speed"}, {"levels", {10, 30}}}}}}});
+  EXPECT_EQ(ladder.status, 422) << ladder.message;
+  EXPECT_EQ(ladder.field, "rewards") << ladder.message;
+}
+
+TEST(SecurityAdmission, PV4_LearnabilityOnThePredictiveStudyIsRefusedNotIgnored) {
+  TestServer s;
+  auto c = s.Client();
+  json body = Predictive(2, json::object());
+  body["learnability"] = true;
+  const Answer a = Submit(c, body);
+  EXPECT_EQ(a.status, 422) << a.message;
+  EXPECT_EQ(a.field, "learnability") << a.message;
+}
+
+TEST(SecurityAdmission, PV5_SenselessPredictiveFieldsNameTheirField) {
+  TestServer s;
+  auto c = s.Client();
+  const std::vector<std::pair<json, std::string>> rows = {
+      {{{"speeds", {50, 10}}}, "study.speeds"},
+      {{{"speeds", {10}}}, "study.speeds"},
+      {{{"speeds", {10, 1e300}}}, "study.speeds"},
+      {{{"train_seeds", 0}}, "study.train_seeds"},
+      {{{"train_seeds", "3"}}, "study.train_seeds"},
+      {{{"probe_fraction", 1.0}}, "study.probe_fraction"},
+      {{{"dqn_steps", -1}}, "study.dqn_steps"},
+      {{{"no_such_field", 1}}, "study.no_such_field"},
+  };
+  for (const auto& [study, field] : rows) {
+    const Answer a = Submit(c, Predictive(2, study));
+    EXPECT_EQ(a.status, 422) << study.dump() << ": " << a.message;
+    EXPECT_EQ(a.field, field) << study.dump() << ": " << a.message;
+  }
+}
+
+TEST(SecurityAdmission, PV6_ANonBooleanLearnabilityIsRefusedByEveryKindThatTakesIt) {
+  TestServer s;
+  auto c = s.Client();
+  std::vector<json> bodies = {{{"kind", "rank"}, {"rewards", Rewards(2)}},
+                              {{"kind", "study"}, {"rewards", Rewards(2)}},
+                              Gate({{"seed", 0}, {"count", 2}}, json::object(), json::object())};
+  for (json& body : bodies) {
+    for (const json& value : {json(1), json("true"), json(nullptr), json::object()}) {
+      body["learnability"] = value;
+      const Answer a = Submit(c, body);
+      EXPECT_EQ(a.status, 422) << body.dump() << ": " << a.message;
+      EXPECT_EQ(a.field, "learnability") << body.dump() << ": " << a.message;
+    }
+  }
 }
 
 // By construction: the common path refuses a kind that declares no work.
