@@ -29,7 +29,7 @@ UctPlanner::UctPlanner(const MctsConfig& config, StateMode mode)
     : config_(config),
       mode_(mode),
       adaptive_(config.decision_budget == DecisionBudget::kAdaptive && config.budget == BudgetKind::kIterations) {
-  rollout_actions_.reserve(static_cast<std::size_t>(std::max(0, config_.depth)));
+  rollout_actions_.resize(static_cast<std::size_t>(std::max(1, config_.depth)));
   // Lane 0: the expansion's transition; lanes 1 … H−1: the rollout's (at most H − 1).
   batch_vars_.resize(static_cast<std::size_t>(std::max(1, config_.depth) + 1));
   batch_rewards_.resize(batch_vars_.size());
@@ -331,7 +331,13 @@ int UctPlanner::Rollout(int steps) {
   // whole rollout at once (no rollout policy reads the reward). Actions are recorded so a
   // non-finite return can be traced to its transition afterwards, instead of checking
   // (and copying the state) on every step. Returns the steps simulated.
-  rollout_actions_.clear();
+  if (config_.rollout == RolloutPolicy::kRandom) {
+    const int h = work_->TransitRandom(rng_, steps, &batch_vars_[1], rollout_actions_.data());
+    rollout_count_ = h;
+    sim_steps_ += h;
+    return h;
+  }
+  rollout_count_ = 0;
   int h = 0;
   for (; h < steps && !work_->done(); ++h) {
     reward::StepVars& vars = batch_vars_[static_cast<std::size_t>(1 + h)];
@@ -343,7 +349,8 @@ int UctPlanner::Rollout(int steps) {
       work_->Transit(action, &vars);
       ++sim_steps_;
     }
-    rollout_actions_.push_back(action);
+    rollout_actions_[static_cast<std::size_t>(h)] = action;
+    rollout_count_ = h + 1;
   }
   return h;
 }
@@ -360,7 +367,8 @@ double UctPlanner::DiscountedReturn(int first, int count) const {
 void UctPlanner::FindRolloutFailure(const sim::EnvState& leaf_state) {
   work_->Restore(leaf_state);
   double ret = 0, discount = 1;
-  for (int action : rollout_actions_) {
+  for (int i = 0; i < rollout_count_; ++i) {
+    const int action = rollout_actions_[static_cast<std::size_t>(i)];
     const sim::EnvState before = work_->state();
     const sim::StepOutcome out = work_->Advance(action);
     ret += discount * out.reward;

@@ -134,7 +134,8 @@ class UctPlanner {
   std::vector<double> sqrt_2_log_;  // sqrt(2 ln n) by visit count n
   std::vector<double> inv_sqrt_;    // 1/sqrt(n)
   std::vector<double> t_quantile_;  // the stop rule's Student-t quantile by df (NaN: not yet)
-  std::vector<int> rollout_actions_;  // the last rollout's actions (failure replay)
+  std::vector<int> rollout_actions_;  // the last rollout's actions (failure replay), H long
+  int rollout_count_ = 0;             // how many of them the last rollout took
   // One iteration's transitions (expansion, then rollout) and their rewards, evaluated
   // together by RewardFn::EvaluateBatch; sized once, so iterations allocate nothing.
   std::vector<reward::StepVars> batch_vars_;

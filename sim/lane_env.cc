@@ -59,7 +59,7 @@ Observation LaneEnv::Reset(std::uint64_t seed) {
   return Reset();
 }
 
-const LaneEnv::SlipEntry& LaneEnv::Slip(double delta) {
+[[gnu::always_inline]] inline const LaneEnv::SlipEntry& LaneEnv::Slip(double delta) {
   std::uint64_t bits;
   std::memcpy(&bits, &delta, sizeof bits);
   SlipEntry& e = slip_cache_[(bits * 0x9E3779B97F4A7C15ULL) >> 58];  // 64 slots
@@ -82,7 +82,10 @@ const LaneEnv::SlipEntry& LaneEnv::Slip(double delta) {
 std::pair<double, double> LaneEnv::Transition(int action) {
   RA_CHECK(action >= 0 && action < kNumActions);
   RA_CHECK_MSG(!done(), "Step called on a finished episode");
-  EnvState& s = state_;
+  return TransitionOf(state_, action);
+}
+
+inline std::pair<double, double> LaneEnv::TransitionOf(EnvState& s, int action) {
   const double ddelta = kActionSign[static_cast<std::size_t>(action)] * config_.steer_step;
   const double delta = std::clamp(s.delta + ddelta, -config_.delta_max, config_.delta_max);
   // A restored state carries its own β (it was computed from its δ), so the cache entry
@@ -141,20 +144,29 @@ Observation LaneEnv::Observe() const {
 
 reward::StepVars LaneEnv::CurrentVars(double ddelta, double progress) const {
   reward::StepVars v;
-  v[Var::kD] = state_.d;
-  v[Var::kPsi] = state_.psi;
-  v[Var::kV] = config_.speed;
-  v[Var::kVx] = config_.speed * state_.cos_beta;
-  v[Var::kVy] = config_.speed * state_.sin_beta;
-  v[Var::kDelta] = state_.delta;
-  v[Var::kDdelta] = ddelta;
-  v[Var::kKappa] = state_.kappa;
-  v[Var::kProgress] = progress;
-  v[Var::kT] = state_.t;
-  v[Var::kW] = config_.lane_half_width;
-  v[Var::kOffTrack] = state_.terminated ? 1.0 : 0.0;
-  v[Var::kTruncated] = state_.truncated ? 1.0 : 0.0;
+  WriteVars(v, ddelta, progress);
   return v;
+}
+
+void LaneEnv::WriteVars(reward::StepVars& v, double ddelta, double progress) const {
+  WriteVarsOf(state_, v, ddelta, progress);
+}
+
+inline void LaneEnv::WriteVarsOf(const EnvState& st, reward::StepVars& v, double ddelta,
+                                 double progress) const {
+  v[Var::kD] = st.d;
+  v[Var::kPsi] = st.psi;
+  v[Var::kV] = config_.speed;
+  v[Var::kVx] = config_.speed * st.cos_beta;
+  v[Var::kVy] = config_.speed * st.sin_beta;
+  v[Var::kDelta] = st.delta;
+  v[Var::kDdelta] = ddelta;
+  v[Var::kKappa] = st.kappa;
+  v[Var::kProgress] = progress;
+  v[Var::kT] = st.t;
+  v[Var::kW] = config_.lane_half_width;
+  v[Var::kOffTrack] = st.terminated ? 1.0 : 0.0;
+  v[Var::kTruncated] = st.truncated ? 1.0 : 0.0;
 }
 
 StepOutcome LaneEnv::Advance(int action) {
@@ -171,10 +183,34 @@ StepOutcome LaneEnv::Advance(int action) {
 StepOutcome LaneEnv::Transit(int action, reward::StepVars* vars) {
   const auto [ddelta, progress] = Transition(action);
   if (vars != nullptr) {
-    *vars = CurrentVars(ddelta, progress);
+    // Written in place: building the record on the stack and copying it stalled on store
+    // forwarding (wide loads over narrow stores), a fifth of a planner step (perf).
+    WriteVars(*vars, ddelta, progress);
     if (needed_ & reward::kLookMask) FillLookahead(&(*vars)[Var::kLook1]);
   }
   return {0.0, state_.terminated, state_.truncated};
+}
+
+int LaneEnv::TransitRandom(Rng& rng, int steps, reward::StepVars* vars, int* actions) {
+  int h = 0;
+  if (needed_ & reward::kLookMask) {
+    for (; h < steps && !done(); ++h) {
+      actions[h] = static_cast<int>(rng.Below(kNumActions));
+      Transit(actions[h], &vars[h]);
+    }
+    return h;
+  }
+  // A local copy: the reward inputs are doubles too, and writing them through a pointer
+  // would make the compiler reload the member state after every store.
+  EnvState s = state_;
+  for (; h < steps && !s.terminated && !s.truncated; ++h) {
+    const int action = static_cast<int>(rng.Below(kNumActions));
+    actions[h] = action;
+    const auto [ddelta, progress] = TransitionOf(s, action);
+    WriteVarsOf(s, vars[h], ddelta, progress);
+  }
+  state_ = s;
+  return h;
 }
 
 StepResult LaneEnv::Step(int action) {

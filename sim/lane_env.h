@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "common/rng.h"
 #include "reward/reward_fn.h"
 #include "reward/step_vars.h"
 #include "sim/env_config.h"
@@ -83,10 +84,18 @@ class LaneEnv {
   // caller can evaluate the reward later, over many steps at once (RewardFn::
   // EvaluateBatch). reward()->Evaluate(*vars) is exactly what Advance would return.
   StepOutcome Transit(int action, reward::StepVars* vars);
+  // Up to `steps` Transits with uniformly random actions (one rng.Below(kNumActions) per
+  // step, drawn only for steps taken), until the episode ends: the planner's random
+  // rollout. Step h's inputs go to vars[h], its action to actions[h]; returns the steps
+  // taken. The numbers of Transit in a loop, in one function that keeps the state in
+  // registers (docs/environment.md, "Speed").
+  int TransitRandom(Rng& rng, int steps, reward::StepVars* vars, int* actions);
 
   Observation Observe() const;
   // docs/dsl.md variables for the current state; `ddelta`/`progress` from the last step.
   reward::StepVars CurrentVars(double ddelta, double progress) const;
+  // The same, written into `v` (the lookahead angles are left as they are).
+  void WriteVars(reward::StepVars& v, double ddelta, double progress) const;
 
   const EnvState& state() const { return state_; }
   void Restore(const EnvState& state) { state_ = state; }
@@ -102,6 +111,9 @@ class LaneEnv {
  private:
   // Advances the state and returns (ddelta, progress) of the step.
   std::pair<double, double> Transition(int action);
+  // The same on any state (TransitRandom's local copy), unchecked.
+  std::pair<double, double> TransitionOf(EnvState& s, int action);
+  void WriteVarsOf(const EnvState& state, reward::StepVars& v, double ddelta, double progress) const;
   void FillLookahead(double* out) const;
 
   // What a steering angle fixes for every step taken with it: β, sin β, cos β and the arc
