@@ -8,20 +8,19 @@ namespace ra::mcts {
 
 void SearchTree::Reset(const sim::EnvState& root_state) {
   nodes_.clear();
-  Node root;
-  root.state = root_state;
-  nodes_.push_back(root);
+  states_.clear();
+  nodes_.emplace_back();
+  states_.push_back(root_state);
 }
 
 int SearchTree::AddChild(int parent, int action, const sim::EnvState& state, double reward,
                          bool terminal) {
-  Node child;
+  Node& child = nodes_.emplace_back();
   child.parent = parent;
   child.action = action;
-  child.state = state;
   child.reward = reward;
   child.terminal = terminal;
-  nodes_.push_back(child);
+  states_.push_back(state);
   const int index = size() - 1;
   Node& p = node(parent);
   RA_CHECK_EQ(p.children[static_cast<std::size_t>(action)], kNoNode);
@@ -62,7 +61,10 @@ bool SearchTree::Advance(int action) {
     }
   }
   scratch_.reserve(order.size());
+  scratch_states_.clear();
+  scratch_states_.reserve(order.size());
   for (int old_index : order) {
+    scratch_states_.push_back(state(old_index));
     Node n = node(old_index);
     n.parent = old_index == keep ? kNoNode : remap[static_cast<std::size_t>(n.parent)];
     for (int& child : n.children) {
@@ -72,6 +74,7 @@ bool SearchTree::Advance(int action) {
   }
   scratch_.front().action = -1;
   nodes_.swap(scratch_);
+  states_.swap(scratch_states_);
   return true;
 }
 
@@ -80,6 +83,7 @@ nlohmann::json SearchTree::ToJson() const {
   std::vector<int> depth(nodes_.size(), 0);  // parents precede their children
   for (int i = 0; i < size(); ++i) {
     const Node& n = node(i);
+    const sim::EnvState& st = state(i);
     if (n.parent != kNoNode) depth[static_cast<std::size_t>(i)] = depth[static_cast<std::size_t>(n.parent)] + 1;
     out.push_back({{"id", i},
                    {"parent", n.parent},
@@ -90,14 +94,14 @@ nlohmann::json SearchTree::ToJson() const {
                    {"reward", n.reward},
                    {"terminal", n.terminal},
                    {"state",
-                    {{"x", n.state.x},
-                     {"y", n.state.y},
-                     {"theta", n.state.theta},
-                     {"delta", n.state.delta},
-                     {"s", n.state.s},
-                     {"d", n.state.d},
-                     {"psi", n.state.psi},
-                     {"t", n.state.t}}}});
+                    {{"x", st.x},
+                     {"y", st.y},
+                     {"theta", st.theta},
+                     {"delta", st.delta},
+                     {"s", st.s},
+                     {"d", st.d},
+                     {"psi", st.psi},
+                     {"t", st.t}}}});
   }
   return out;
 }

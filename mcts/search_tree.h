@@ -25,7 +25,6 @@ struct Node {
   double value_mean = 0;
   double reward = 0;                     // reward of the transition into this node
   bool terminal = false;                 // the transition ended the episode
-  sim::EnvState state;                   // simulator state after the transition (clone)
 
   double MeanValue() const { return value_mean; }
   void AddValue(double value) {
@@ -62,7 +61,10 @@ class SearchTree {
   int AddChild(int parent, int action, const sim::EnvState& state, double reward, bool terminal);
   // Room for `nodes` nodes, kept across Reset: searches that stop at different sizes then
   // reuse one allocation.
-  void Reserve(int nodes) { nodes_.reserve(static_cast<std::size_t>(nodes)); }
+  void Reserve(int nodes) {
+    nodes_.reserve(static_cast<std::size_t>(nodes));
+    states_.reserve(static_cast<std::size_t>(nodes));
+  }
 
   // Adds `leaf_value` (the leaf's return: its reward + γ × what follows it, just its
   // reward when it is terminal) to the leaf and walks up: each parent receives its own
@@ -76,6 +78,10 @@ class SearchTree {
   const Node& node(int i) const { return nodes_[static_cast<std::size_t>(i)]; }
   Node& root() { return nodes_.front(); }
   const Node& root() const { return nodes_.front(); }
+  // Node i's simulator state after its transition (the clone per node). Kept apart from
+  // the nodes: selection reads only the statistics, and with the state in the node it
+  // walked three times the memory (docs/mcts.md, "Cheaper planner steps").
+  const sim::EnvState& state(int i) const { return states_[static_cast<std::size_t>(i)]; }
   int size() const { return static_cast<int>(nodes_.size()); }
 
   // Nodes with state, visits, mean value, parent (the data behind the paper's Fig. 12).
@@ -83,7 +89,9 @@ class SearchTree {
 
  private:
   std::vector<Node> nodes_;
+  std::vector<sim::EnvState> states_;  // by node index
   std::vector<Node> scratch_;  // reused by Advance's compaction
+  std::vector<sim::EnvState> scratch_states_;
 };
 
 }  // namespace ra::mcts

@@ -65,7 +65,7 @@ void UctPlanner::BeginEpisode(const sim::LaneEnv& env, std::uint64_t rng_seed) {
 void UctPlanner::PrepareRoot(const sim::EnvState& state) {
   // A kept subtree's root must be the state the real episode reached; the simulator is
   // deterministic, so anything else means a fresh tree.
-  const bool keep = config_.reuse && tree_valid_ && SameState(tree_.root().state, state);
+  const bool keep = config_.reuse && tree_valid_ && SameState(tree_.state(0), state);
   if (!keep) {
     tree_.Reset(state);
     tree_valid_ = true;
@@ -272,14 +272,14 @@ int UctPlanner::ExpandAction(int leaf) {
   }
   const int action = untried[rng_.Below(static_cast<std::uint32_t>(count))];
   if (mode_ == StateMode::kClonePerNode) {
-    work_->Restore(node.state);
+    work_->Restore(tree_.state(leaf));
   } else {
     // Replay the path's actions from the root (the measured alternative).
     std::vector<int> path;
     for (int i = leaf; tree_.node(i).parent != kNoNode; i = tree_.node(i).parent) {
       path.push_back(tree_.node(i).action);
     }
-    work_->Restore(tree_.root().state);
+    work_->Restore(tree_.state(0));
     for (auto it = path.rbegin(); it != path.rend(); ++it) {
       work_->Advance(*it);
       ++sim_steps_;
@@ -384,7 +384,7 @@ void UctPlanner::FindRolloutFailure(const sim::EnvState& leaf_state) {
 void UctPlanner::FailAt(int node, const char* what) {
   const Node& n = tree_.node(node);
   RA_CHECK_NE(n.parent, kNoNode);
-  Fail(tree_.node(n.parent).state, n.action, what);
+  Fail(tree_.state(n.parent), n.action, what);
 }
 
 std::int64_t UctPlanner::Iterate() {
@@ -429,7 +429,7 @@ std::int64_t UctPlanner::Iterate() {
   if (!std::isfinite(leaf_reward)) {
     // The search would have stopped before this rollout: its steps are not counted.
     sim_steps_ = steps_before_rollout;
-    Fail(tree_.node(node).state, action, "reward is not finite");
+    Fail(tree_.state(node), action, "reward is not finite");
     return sim_steps_ - steps_before;
   }
   const int leaf = tree_.AddChild(node, action, leaf_state, leaf_reward, terminal);

@@ -8,6 +8,7 @@
 #include "sim/angles.h"
 #include "sim/bicycle.h"
 #include "sim/fast_atan2.h"
+#include "sim/track_project.h"
 
 namespace ra::sim {
 
@@ -85,7 +86,7 @@ std::pair<double, double> LaneEnv::Transition(int action) {
   return TransitionOf(state_, action);
 }
 
-inline std::pair<double, double> LaneEnv::TransitionOf(EnvState& s, int action) {
+[[gnu::always_inline]] inline std::pair<double, double> LaneEnv::TransitionOf(EnvState& s, int action) {
   const double ddelta = kActionSign[static_cast<std::size_t>(action)] * config_.steer_step;
   const double delta = std::clamp(s.delta + ddelta, -config_.delta_max, config_.delta_max);
   // A restored state carries its own β (it was computed from its δ), so the cache entry
@@ -107,7 +108,7 @@ inline std::pair<double, double> LaneEnv::TransitionOf(EnvState& s, int action) 
   s.theta += 2.0 * slip.half_turn;
   s.cos_theta = c * slip.cos_turn - sn * slip.sin_turn;
   s.sin_theta = sn * slip.cos_turn + c * slip.sin_turn;
-  const Projection proj = track_->Project(s.x, s.y, s.proj_index);
+  const Projection proj = track_->ProjectInline(s.x, s.y, s.proj_index);
   const double progress = proj.s - s.s;
   s.s = proj.s;
   s.d = proj.d;

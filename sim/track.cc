@@ -5,6 +5,7 @@
 
 #include "common/check.h"
 #include "common/rng.h"
+#include "sim/track_project.h"
 
 namespace ra::sim {
 namespace {
@@ -99,6 +100,8 @@ Track Track::FromPoints(std::vector<TrackPoint> points, double spacing, StartSta
   }
   return t;
 }
+
+Projection Track::Project(double x, double y, int hint) const { return ProjectInline(x, y, hint); }
 
 Projection Track::ProjectBruteForce(double x, double y) const {
   Projection best = OnSegment(0, x, y);

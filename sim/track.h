@@ -10,7 +10,6 @@
 #pragma once
 
 #include <algorithm>
-#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -72,6 +71,10 @@ class Track {
   // Foot point of (x, y), searching from `hint` (the previous segment index) along the
   // polyline: O(1) amortised for a car that moves a few samples per step.
   Projection Project(double x, double y, int hint) const;
+  // The same, inline (sim/track_project.h): for the simulator's step, where a call per
+  // step kept the state in memory across it. Only the translation units built like
+  // track.cc include it (sim/CMakeLists.txt), so both give the same bits.
+  Projection ProjectInline(double x, double y, int hint) const;
 
   // Reference: scan of every segment (for tests).
   Projection ProjectBruteForce(double x, double y) const;
@@ -106,87 +109,5 @@ class Track {
   std::vector<Segment> segments_;
   StartState start_{};
 };
-
-// The projection is inline: a planner step projects once, and a call per step kept the
-// simulator's state in memory across it (docs/environment.md, "Speed").
-inline double Track::ParamOn(int i, double x, double y) const {
-  const Segment& g = segments_[static_cast<std::size_t>(i)];
-  return ((x - g.ax) * g.ex + (y - g.ay) * g.ey) * g.inv_len2;
-}
-
-inline Track::Foot Track::FootOn(int i, double x, double y) const {
-  const Segment& g = segments_[static_cast<std::size_t>(i)];
-  const double px = x - g.ax, py = y - g.ay;
-  const double side = g.ex * py - g.ey * px;  // > 0 when the query is left of the segment
-  const double u = (px * g.ex + py * g.ey) * g.inv_len2;
-  if (u >= 0 && u <= 1) {
-    // A foot inside the segment: the distance is the cross product over the length, so
-    // the usual step needs no square root.
-    const double d = side * g.inv_len;
-    return {u, d * d, d};
-  }
-  const double t = std::clamp(u, 0.0, 1.0);
-  const double fx = px - t * g.ex, fy = py - t * g.ey;  // from foot point to query
-  const double dist2 = fx * fx + fy * fy;
-  const double dist = std::sqrt(dist2);
-  return {t, dist2, side >= 0 ? dist : -dist};
-}
-
-inline Projection Track::FromFoot(int i, const Foot& f) const {
-  const TrackPoint& a = points_[static_cast<std::size_t>(i)];
-  const TrackPoint& b = points_[static_cast<std::size_t>(i + 1)];
-  const double t = f.t;
-  return {i, (i + t) * spacing_, f.d, a.theta + t * (b.theta - a.theta), a.kappa + t * (b.kappa - a.kappa)};
-}
-
-inline Projection Track::OnSegment(int i, double x, double y) const { return FromFoot(i, FootOn(i, x, y)); }
-
-[[gnu::always_inline]] inline Projection Track::Project(double x, double y, int hint) const {
-  const int last = size() - 2;
-  int i = std::clamp(hint, 0, last);
-  auto param = [&](int k) { return ParamOn(k, x, y); };
-  const double t = param(i);
-  if (t > 1) {
-    // Walk forward until the foot lies on the segment, or on the vertex between two
-    // segments (the query is then on the outside of a bend: t > 1 here, < 0 next).
-    while (i < last) {
-      const double next = param(i + 1);
-      if (next < 0) break;
-      ++i;
-      if (next <= 1) break;
-    }
-  } else if (t < 0) {
-    while (i > 0) {
-      const double prev = param(i - 1);
-      if (prev > 1) break;
-      --i;
-      if (prev >= 0) break;
-    }
-  }
-  // On the inside of a bend the query can project onto two neighbouring segments; keep
-  // the nearer foot point, as the global search would. A neighbour is rejected on its
-  // squared distance (dist² ≥ best² implies |d| ≥ |best.d|), which FootOn gives without
-  // a square root unless the foot is a vertex; otherwise |d| decides. A neighbour whose
-  // foot clamps to the vertex it shares with the best segment is no nearer (that vertex
-  // lies on the best segment) and is rejected on its parameter alone: the usual case on a
-  // straight or the outside of a bend, where the clamped foot's square root and the
-  // interpolation were most of the projection (perf, docs/environment.md "Speed").
-  const Foot first = FootOn(i, x, y);
-  Projection best = FromFoot(i, first);
-  double best_dist2 = first.dist2;
-  for (int step : {-1, +1}) {
-    for (int k = best.index + step; k >= 0 && k <= last; k += step) {
-      const double u = ParamOn(k, x, y);
-      if (step > 0 ? u <= 0 : u >= 1) break;
-      const Foot f = FootOn(k, x, y);
-      if (f.dist2 >= best_dist2) break;
-      const Projection p = FromFoot(k, f);
-      if (std::abs(p.d) >= std::abs(best.d)) break;
-      best = p;
-      best_dist2 = f.dist2;
-    }
-  }
-  return best;
-}
 
 }  // namespace ra::sim

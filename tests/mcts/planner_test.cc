@@ -62,7 +62,7 @@ TEST(UctPlanner, ReuseKeepsTheChosenSubtreeAndItsStateMatchesTheRealEpisode) {
   for (int i = 0; i < 10; ++i) {
     const int action = planner.Decide(env);
     env.Advance(action);
-    const sim::EnvState& root = planner.tree().root().state;
+    const sim::EnvState& root = planner.tree().state(0);
     ASSERT_EQ(root.x, env.state().x);
     ASSERT_EQ(root.y, env.state().y);
     ASSERT_EQ(root.t, env.state().t);
@@ -82,7 +82,7 @@ TEST(UctPlanner, WithoutReuseEveryDecisionSearchesAFreshTreeWithinTheHorizon) {
   for (int i = 0; i < 5; ++i) {
     planner.Search(env);
     const SearchTree& tree = planner.tree();
-    EXPECT_EQ(tree.root().state.t, env.state().t);
+    EXPECT_EQ(tree.state(0).t, env.state().t);
     EXPECT_EQ(tree.root().visits, 120);  // K iterations, nothing carried over
     EXPECT_LE(tree.size(), 1 + 120);  // at most one new node per iteration
     const auto nodes = tree.ToJson();
