@@ -63,7 +63,7 @@ Observation LaneEnv::Reset(std::uint64_t seed) {
 [[gnu::always_inline]] inline const LaneEnv::SlipEntry& LaneEnv::Slip(double delta) {
   std::uint64_t bits;
   std::memcpy(&bits, &delta, sizeof bits);
-  SlipEntry& e = slip_cache_[(bits * 0x9E3779B97F4A7C15ULL) >> 58];  // 64 slots
+  SlipEntry& e = slip_cache_[(bits * 0x9E3779B97F4A7C15ULL) >> (64 - kSlipCacheBits)];
   if (e.key == bits) return e;
   const BicycleParams params{config_.speed, config_.lf, config_.lr, config_.dt};
   e.key = bits;
@@ -89,15 +89,14 @@ std::pair<double, double> LaneEnv::Transition(int action) {
 [[gnu::always_inline]] inline std::pair<double, double> LaneEnv::TransitionOf(EnvState& s, int action) {
   const double ddelta = kActionSign[static_cast<std::size_t>(action)] * config_.steer_step;
   const double delta = std::clamp(s.delta + ddelta, -config_.delta_max, config_.delta_max);
-  // A restored state carries its own β (it was computed from its δ), so the cache entry
-  // for δ has the same β whether δ changed in this step or not.
+  // A state's β is the cache entry's for its δ (every state's β was computed from its δ,
+  // and δ is never −0), so writing them unconditionally changes nothing where δ held, and
+  // spares a branch that random actions mispredict a third of the time.
   const SlipEntry& slip = Slip(delta);
-  if (delta != s.delta) {
-    s.delta = delta;
-    s.beta = slip.beta;
-    s.sin_beta = slip.sin_beta;
-    s.cos_beta = slip.cos_beta;
-  }
+  s.delta = delta;
+  s.beta = slip.beta;
+  s.sin_beta = slip.sin_beta;
+  s.cos_beta = slip.cos_beta;
   // The exact-arc step of bicycle.h (BicycleStepAlongArc), with the chord's direction
   // θ + β + ω·dt/2 and the new heading θ + ω·dt turned by angle addition from the carried
   // cos θ, sin θ: one rounding per step instead of libm's sincos (the heading's drift is

@@ -128,7 +128,11 @@ class LaneEnv {
     // The chord's direction relative to θ (β + ω·dt/2) and the step's turn (ω·dt).
     double cos_chord = 1, sin_chord = 0, cos_turn = 1, sin_turn = 0;
   };
-  static constexpr std::size_t kSlipCacheSize = 64;
+  // 256 slots: a search meets a few dozen δ values (several bit patterns per multiple of
+  // steer_step), and with 64 slots they collided often enough that 1.5 % of the lookups
+  // of a 10 m/s ranking recomputed the slip (6 % of its CPU); with 256, 0.004 %.
+  static constexpr int kSlipCacheBits = 8;
+  static constexpr std::size_t kSlipCacheSize = std::size_t{1} << kSlipCacheBits;
   const SlipEntry& Slip(double delta);
   std::array<SlipEntry, kSlipCacheSize> slip_cache_{};
 
