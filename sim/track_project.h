@@ -46,6 +46,7 @@ inline Projection Track::OnSegment(int i, double x, double y) const { return Fro
 [[gnu::always_inline]] inline Projection Track::ProjectInline(double x, double y, int hint) const {
   const int last = size() - 2;
   int i = std::clamp(hint, 0, last);
+  const int start = i;
   auto param = [&](int k) { return ParamOn(k, x, y); };
   const double t = param(i);
   if (t > 1) {
@@ -76,7 +77,10 @@ inline Projection Track::OnSegment(int i, double x, double y) const { return Fro
   const Foot first = FootOn(i, x, y);
   Projection best = FromFoot(i, first);
   double best_dist2 = first.dist2;
+  // A walk that moved forward saw P(i − 1) > 1 (it steps on only past a segment's end),
+  // one that moved back saw P(i + 1) < 0: that neighbour is rejected already.
   for (int step : {-1, +1}) {
+    if (step < 0 ? i > start : i < start) continue;
     for (int k = best.index + step; k >= 0 && k <= last; k += step) {
       const double u = ParamOn(k, x, y);
       if (step > 0 ? u <= 0 : u >= 1) break;
