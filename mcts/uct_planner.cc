@@ -221,16 +221,20 @@ double UctPlanner::InvSqrt(std::int64_t n) const {
                                                          : 1.0 / std::sqrt(static_cast<double>(n));
 }
 
-int UctPlanner::SelectChild(const Node& parent) const {
+UctPlanner::Normalization UctPlanner::CurrentNormalization() const {
+  // `normalize` maps a mean to (mean − min) / (max − min) of the tree's values, as one
+  // multiplication per child (the division per child and level was a third of selection);
+  // the range only changes in a backup, so an iteration's descent computes it once.
+  if (config_.normalize && !range_.empty && range_.max > range_.min) {
+    return {range_.min, 1.0 / (range_.max - range_.min)};
+  }
+  return {0.0, 1.0};
+}
+
+int UctPlanner::SelectChild(const Node& parent, const Normalization& norm) const {
   // 2·c·sqrt(2 ln N / n) = 2·c·sqrt(2 ln N) · 1/sqrt(n)
   const double scale = 2.0 * config_.c * Sqrt2Log(parent.visits);
-  // `normalize` maps a mean to (mean − min) / (max − min) of the tree's values, as one
-  // multiplication per child (the division per child and level was a third of selection).
-  double low = 0, inv_width = 1;
-  if (config_.normalize && !range_.empty && range_.max > range_.min) {
-    low = range_.min;
-    inv_width = 1.0 / (range_.max - range_.min);
-  }
+  const double low = norm.low, inv_width = norm.inv_width;
   int best = kNoNode;
   double best_score = -INFINITY;
   for (int child_index : parent.children) {
@@ -265,10 +269,13 @@ void UctPlanner::Fail(const sim::EnvState& before, int action, const char* what)
 
 int UctPlanner::ExpandAction(int leaf) {
   const Node& node = tree_.node(leaf);
+  // The untried actions in order, gathered without a branch per action (which actions a
+  // node lacks is as random as the search, and the branches were mispredicted).
   int untried[sim::kNumActions];
   int count = 0;
   for (int a = 0; a < sim::kNumActions; ++a) {
-    if (node.children[static_cast<std::size_t>(a)] == kNoNode) untried[count++] = a;
+    untried[count] = a;
+    count += node.children[static_cast<std::size_t>(a)] == kNoNode ? 1 : 0;
   }
   const int action = untried[rng_.Below(static_cast<std::uint32_t>(count))];
   if (mode_ == StateMode::kClonePerNode) {
@@ -393,9 +400,10 @@ std::int64_t UctPlanner::Iterate() {
   // select
   int node = 0, depth = 0;
   int root_action = -1;  // the root's child on this iteration's path
+  const Normalization norm = CurrentNormalization();
   while (!tree_.node(node).terminal && depth < config_.depth &&
          tree_.node(node).expanded == sim::kNumActions) {
-    node = SelectChild(tree_.node(node));
+    node = SelectChild(tree_.node(node), norm);
     if (depth == 0) root_action = tree_.node(node).action;
     ++depth;
   }

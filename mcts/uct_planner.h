@@ -93,7 +93,13 @@ class UctPlanner {
  private:
   // Returns the simulator steps the iteration spent.
   std::int64_t Iterate();
-  int SelectChild(const Node& parent) const;
+  // UCT's map of a mean value into [0, 1]: (mean − low) · inv_width.
+  struct Normalization {
+    double low = 0;
+    double inv_width = 1;
+  };
+  Normalization CurrentNormalization() const;
+  int SelectChild(const Node& parent, const Normalization& norm) const;
   double Sqrt2Log(std::int64_t n) const;
   double InvSqrt(std::int64_t n) const;
   // Picks the untried action of `leaf` and puts the working env in the leaf's state.
