@@ -191,7 +191,7 @@ StepOutcome LaneEnv::Transit(int action, reward::StepVars* vars) {
   return {0.0, state_.terminated, state_.truncated};
 }
 
-int LaneEnv::TransitRandom(Rng& rng, int steps, reward::StepVars* vars, int* actions) {
+int LaneEnv::TransitRandom(Rng& rng, int steps, reward::StepVars* __restrict vars, int* __restrict actions) {
   int h = 0;
   if (needed_ & reward::kLookMask) {
     for (; h < steps && !done(); ++h) {

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include "sim/track.h"
 
@@ -74,25 +75,27 @@ inline Projection Track::OnSegment(int i, double x, double y) const { return Fro
   // lies on the best segment) and is rejected on its parameter alone: the usual case on a
   // straight or the outside of a bend, where the clamped foot's square root and the
   // interpolation were most of the projection (perf, docs/environment.md "Speed").
-  const Foot first = FootOn(i, x, y);
-  Projection best = FromFoot(i, first);
-  double best_dist2 = first.dist2;
-  // A walk that moved forward saw P(i − 1) > 1 (it steps on only past a segment's end),
-  // one that moved back saw P(i + 1) < 0: that neighbour is rejected already.
-  for (int step : {-1, +1}) {
-    if (step < 0 ? i > start : i < start) continue;
-    for (int k = best.index + step; k >= 0 && k <= last; k += step) {
+  // The search keeps the best foot and interpolates its fields once, at the end; each
+  // direction is its own loop, so the compiler sees a constant step.
+  int best_index = i;
+  Foot best = FootOn(i, x, y);
+  auto refine = [&](auto step_constant) {
+    constexpr int step = decltype(step_constant)::value;
+    for (int k = best_index + step; k >= 0 && k <= last; k += step) {
       const double u = ParamOn(k, x, y);
       if (step > 0 ? u <= 0 : u >= 1) break;
       const Foot f = FootOn(k, x, y);
-      if (f.dist2 >= best_dist2) break;
-      const Projection p = FromFoot(k, f);
-      if (std::abs(p.d) >= std::abs(best.d)) break;
-      best = p;
-      best_dist2 = f.dist2;
+      if (f.dist2 >= best.dist2) break;
+      if (std::abs(f.d) >= std::abs(best.d)) break;
+      best = f;
+      best_index = k;
     }
-  }
-  return best;
+  };
+  // A walk that moved forward saw P(i − 1) > 1 (it steps on only past a segment's end),
+  // one that moved back saw P(i + 1) < 0: that neighbour is rejected already.
+  if (i <= start) refine(std::integral_constant<int, -1>{});
+  if (i >= start) refine(std::integral_constant<int, +1>{});
+  return FromFoot(best_index, best);
 }
 
 }  // namespace ra::sim
