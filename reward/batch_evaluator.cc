@@ -55,6 +55,47 @@ void Apply(const Instr& in, Lanes* frame, int m, double eps) {
     case Op::kSelect:
       for (int l = 0; l < m; ++l) dst[l] = a[l] != 0 ? b[l] : c[l];
       return;
+    // Comparisons, logic, min/max/clamp and sign: the scalar definitions, one loop each
+    // (through ApplyOp's switch per lane they were a tenth of a clipped reward's batch).
+    case Op::kLt:
+      for (int l = 0; l < m; ++l) dst[l] = O::Lt(a[l], b[l]);
+      return;
+    case Op::kLe:
+      for (int l = 0; l < m; ++l) dst[l] = O::Le(a[l], b[l]);
+      return;
+    case Op::kGt:
+      for (int l = 0; l < m; ++l) dst[l] = O::Lt(b[l], a[l]);
+      return;
+    case Op::kGe:
+      for (int l = 0; l < m; ++l) dst[l] = O::Le(b[l], a[l]);
+      return;
+    case Op::kEq:
+      for (int l = 0; l < m; ++l) dst[l] = O::Eq(a[l], b[l]);
+      return;
+    case Op::kNe:
+      for (int l = 0; l < m; ++l) dst[l] = O::Not(O::Eq(a[l], b[l]));
+      return;
+    case Op::kNot:
+      for (int l = 0; l < m; ++l) dst[l] = O::Not(a[l]);
+      return;
+    case Op::kAnd:
+      for (int l = 0; l < m; ++l) dst[l] = O::And(a[l], b[l]);
+      return;
+    case Op::kOr:
+      for (int l = 0; l < m; ++l) dst[l] = O::Or(a[l], b[l]);
+      return;
+    case Op::kMin:
+      for (int l = 0; l < m; ++l) dst[l] = O::Min(a[l], b[l]);
+      return;
+    case Op::kMax:
+      for (int l = 0; l < m; ++l) dst[l] = O::Max(a[l], b[l]);
+      return;
+    case Op::kClamp:
+      for (int l = 0; l < m; ++l) dst[l] = O::Min(O::Max(a[l], b[l]), c[l]);
+      return;
+    case Op::kSign:
+      for (int l = 0; l < m; ++l) dst[l] = O::Sign(a[l]);
+      return;
     case Op::kCos:
       if (AllSmall(a, m)) {
         for (int l = 0; l < m; ++l) dst[l] = PolyCos(a[l]);
