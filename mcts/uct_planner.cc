@@ -235,19 +235,24 @@ int UctPlanner::SelectChild(const Node& parent, const Normalization& norm) const
   // 2·c·sqrt(2 ln N / n) = 2·c·sqrt(2 ln N) · 1/sqrt(n)
   const double scale = 2.0 * config_.c * Sqrt2Log(parent.visits);
   const double low = norm.low, inv_width = norm.inv_width;
-  int best = kNoNode;
-  double best_score = -INFINITY;
-  for (int child_index : parent.children) {
+  auto score = [&](int child_index) {
     const Node& child = tree_.node(child_index);
-    const double score = (child.MeanValue() - low) * inv_width + scale * InvSqrt(child.visits);
-    if (score > best_score) {
-      best_score = score;
-      best = child_index;
-    }
-  }
+    return (child.MeanValue() - low) * inv_width + scale * InvSqrt(child.visits);
+  };
+  // The first child with the highest score, chosen by masks rather than branches: which
+  // child wins is the search's own coin toss, and the mispredicted branches cost more
+  // than the scores (docs/mcts.md, "Cheaper planner steps").
+  static_assert(sim::kNumActions == 3);
+  const int c0 = parent.children[0], c1 = parent.children[1], c2 = parent.children[2];
+  const double s0 = score(c0), s1 = score(c1), s2 = score(c2);
+  const int take1 = -static_cast<int>(s1 > s0);
+  const double s01 = s1 > s0 ? s1 : s0;
+  const int best01 = c0 ^ ((c0 ^ c1) & take1);
+  const int take2 = -static_cast<int>(s2 > s01);
+  const int best = best01 ^ ((best01 ^ c2) & take2);
   // Values are finite (non-finite rewards stop the search before they are backed up),
-  // so some child always scores above -inf.
-  RA_CHECK_NE(best, kNoNode);
+  // so the scores are too.
+  RA_CHECK(std::isfinite(s01) && std::isfinite(s2));
   return best;
 }
 
