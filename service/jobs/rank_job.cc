@@ -6,26 +6,23 @@
 // the heatmap as distance.svg. With "learnability": true, the learnability axis of
 // docs/learnability.md beside the planner's, as `rank --learnability` attaches it.
 
-#include "baselines/reference_policies.h"
 #include <algorithm>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 
-#include "analysis/compare.h"
+#include "baselines/reference_policies.h"
 #include "learnability/rank_axis.h"
-#include "mcts/mcts_policy.h"
 #include "mcts/rank.h"
-#include "service/wire/json_text.h"
-#include "plots/distance_heatmap.h"
-#include "service/jobs/compare_options.h"
-#include "service/wire/csv_cell.h"
 #include "service/jobs/episode_task_executor.h"
 #include "service/jobs/job_kind.h"
 #include "service/jobs/job_work.h"
-#include "service/jobs/work_caps.h"
+#include "service/jobs/rank_side_work.h"
 #include "service/jobs/reward_check.h"
-#include "sim/episode.h"
+#include "service/jobs/work_caps.h"
+#include "service/wire/csv_cell.h"
+#include "service/wire/json_text.h"
 
 namespace ra::service {
 namespace {
@@ -58,50 +55,6 @@ bool AnalysisWanted(const nlohmann::json& config) { return config.value("analysi
 
 // Likewise "learnability" is in a normalised config only when true.
 bool LearnabilityWanted(const nlohmann::json& config) { return config.value("learnability", false); }
-
-// The comparison of the candidates before (not instead of) the search, on the ranking's
-// environment, discount and first tracks at the synchronous route's defaults: well under
-// a second for five rewards. The block is the summary; the full comparison is not
-// repeated (a compare job gives it).
-void AddAnalysis(const nlohmann::json& rewards, const mcts::RankConfig& config, JobOutput& out) {
-  auto candidates = CandidatesFromEntries(rewards);
-  if (!candidates) {
-    out.result["analysis"] = {{"skipped", candidates.error().message}};
-    return;
-  }
-  const CompareBounds bounds = SyncCompareBounds();
-  analysis::CompareOptions options;
-  options.env = config.env;
-  options.gamma = config.mcts.gamma;
-  options.track_seed = config.seed0;
-  options.tracks = std::min(config.tracks, bounds.default_tracks);
-  options.transitions = bounds.default_transitions;
-  options.bootstrap = bounds.default_bootstrap;
-  const nlohmann::json full = analysis::ToJson(analysis::CompareCandidates(*candidates, options));
-  nlohmann::json names = nlohmann::json::array(), tau = nlohmann::json::array();
-  for (const auto& r : full.at("rewards")) {
-    names.push_back(r.at("name"));
-    tau.push_back(r.value("bank_tau", nlohmann::json()));
-  }
-  nlohmann::json equivalent = nlohmann::json::array();
-  for (const auto& p : full.at("pairs")) {
-    if (p.at("verdict") == "equivalent") {
-      equivalent.push_back({{"a", p.at("a")}, {"b", p.at("b")}, {"kind", p.at("kind")}, {"reason", p.at("reason")}});
-    }
-  }
-  const auto& d = full.at("distance");
-  out.result["analysis"] = {
-      {"rewards", names},
-      {"classes", full.at("classes")},
-      {"equivalent", equivalent},
-      {"distance", {{"matrix", d.at("matrix")}, {"ci95", {{"lo", d.at("ci95_lo")}, {"hi", d.at("ci95_hi")}}}}},
-      {"bank_tau", tau},
-      {"options", CompareOptionsJson(options)}};
-  out.sim_steps += static_cast<std::int64_t>(CompareSimSteps(options));
-  if (auto svg = plots::DistanceHeatmapSvg(full)) {
-    out.artifacts.push_back({"distance.svg", "report", "image/svg+xml", std::move(*svg), ""});
-  }
-}
 
 class RankKind final : public JobKind {
  public:
@@ -140,9 +93,17 @@ class RankKind final : public JobKind {
       candidates.push_back({entry.at("name").get<std::string>(), compiled});
     }
     mcts::EpisodeExecutor executor;
-    if (ctx.tasks != nullptr) executor = EpisodeTaskExecutor(*ctx.tasks);
+    std::optional<SideTaskRunner> side;
+    if (ctx.tasks != nullptr) {
+      side.emplace(*ctx.tasks, MakeRankSideSpecs(candidates, config, AnalysisWanted(ctx.config)));
+      executor = EpisodeTaskExecutor(*side);
+    }
     RA_ASSIGN_OR_RETURN(auto report,
                         mcts::Rank(candidates, config, ctx.control, baselines::StandardReferences(), executor));
+    // The side work's results when it ran as tasks; else it runs here, below.
+    const std::vector<nlohmann::json> no_side;
+    const std::vector<nlohmann::json>& side_results = side && side->side_results() ? *side->side_results() : no_side;
+    const bool analysis_ran = !side_results.empty() && AnalysisWanted(ctx.config) && candidates.size() >= 2;
     JobOutput out;
     out.result = mcts::ToJson(report, false);
     out.sim_steps = report.sim_steps;
@@ -156,7 +117,7 @@ class RankKind final : public JobKind {
     }
     out.artifacts.push_back({"report.json", "report", "application/json", DumpJson(mcts::ToJson(report, true)), ""});
     out.artifacts.push_back({"ranking.csv", "report", "text/csv", RankingCsv(report), ""});
-    AddFirstTrackArtifacts(candidates, config, report, ctx, out);
+    AddFirstTrackArtifacts(candidates, config, report, ctx, side_results, analysis_ran ? 1 : 0, out);
     if (AnalysisWanted(ctx.config) && !ctx.control.Cancelled()) {
       // The ranked candidates only: one whose reward was not finite (report.failed) has
       // no distance to the others.
@@ -167,7 +128,12 @@ class RankKind final : public JobKind {
           ranked.push_back(entry);
         }
       }
-      if (ranked.size() >= 2) AddAnalysis(ranked, config, out);
+      // The task analysed every candidate: its result holds when none failed.
+      if (ranked.size() >= 2) {
+        AddAnalysis(analysis_ran && ranked.size() == candidates.size() ? side_results.front()
+                                                                          : RankAnalysis(ranked, config),
+                    out);
+      }
     }
     return out;
   }
@@ -175,41 +141,54 @@ class RankKind final : public JobKind {
   // {"config": a level's RankConfig, "candidate": name, "first", "count"} → the episodes'
   // records (mcts/episode_tasks.h), on ctx.threads threads.
   Result<nlohmann::json> RunTask(const JobContext& ctx, const nlohmann::json& spec) const override {
+    if (auto side = RunRankSideTask(ctx, spec)) return std::move(*side);
     return RunEpisodeTask(ctx, spec);
   }
 
  private:
-  // Re-drives the first evaluation track (deterministic: the same episodes as in the
-  // ranking) with traces on, and captures the winner's tree at its first decision.
+  // Every candidate's trajectory on the first evaluation track (from the side tasks'
+  // results from index `first` on, or run here: deterministic, the same episodes as in
+  // the ranking), and the winner's tree at its first decision.
   static void AddFirstTrackArtifacts(const std::vector<mcts::Candidate>& candidates,
                                      const mcts::RankConfig& config, const mcts::RankReport& report,
-                                     const JobContext& ctx, JobOutput& out) {
+                                     const JobContext& ctx, const std::vector<nlohmann::json>& side_results,
+                                     std::size_t first, JobOutput& out) {
     const std::string winner = report.ranking.empty() ? "" : report.ranking.front().stats.name;
     std::string csv = "candidate,t,x,y,s,d,psi,delta,action,reward\n";
     nlohmann::json paths = nlohmann::json::array();
-    nlohmann::json tree;
-    for (const auto& cand : candidates) {
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
       if (ctx.control.Cancelled()) return;
-      sim::LaneEnv env = sim::LaneEnv::ForSeed(config.seed0, config.env, cand.reward);
-      mcts::MctsPolicy policy(config.mcts, cand.name == winner ? 0 : -1, ctx.control.cancel);
-      sim::EpisodeResult r = sim::RunEpisode(env, policy, {.record_trace = true});
-      out.sim_steps += r.steps_taken + policy.planning_steps();
-      nlohmann::json xs = nlohmann::json::array(), ys = nlohmann::json::array();
-      for (const auto& row : r.trace) {
-        csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", CsvCell(cand.name), row.t, row.x, row.y, row.s,
-                           row.d, row.psi, row.delta, row.action, row.reward);
-        xs.push_back(row.x);
-        ys.push_back(row.y);
+      nlohmann::json one;
+      if (first + i < side_results.size()) {
+        one = side_results[first + i];
+      } else {
+        auto local = FirstTrackPath(candidates[i], config, ctx.control.cancel);
+        if (!local) return;  // cancelled
+        one = std::move(*local);
       }
-      paths.push_back({{"name", cand.name}, {"steps", r.steps}, {"off_track", r.off_track}, {"x", xs}, {"y", ys}});
-      if (cand.name == winner && policy.captured_tree()) tree = *policy.captured_tree();
+      csv += one.at("csv").get<std::string>();
+      paths.push_back(std::move(one.at("path")));
+      out.sim_steps += one.at("sim_steps").get<std::int64_t>();
+    }
+    std::optional<nlohmann::json> tree;
+    for (const auto& cand : candidates) {
+      if (cand.name == winner) tree = FirstDecisionTree(cand, config, ctx.control.cancel);
     }
     out.artifacts.push_back({"trajectories.csv", "trajectory", "text/csv", std::move(csv), ""});
     out.artifacts.push_back({"trajectories.json", "trajectory", "application/json",
                              DumpJson({{"seed", config.seed0}, {"paths", paths}}), ""});
-    if (!tree.is_null()) {
+    if (tree && !ctx.control.Cancelled()) {
       out.artifacts.push_back({"tree.json", "tree", "application/json",
-                               DumpJson({{"candidate", winner}, {"seed", config.seed0}, {"tree", tree}}), ""});
+                               DumpJson({{"candidate", winner}, {"seed", config.seed0}, {"tree", *tree}}), ""});
+    }
+  }
+
+  // The analysis unit's result (rank_side_work.h) into the result and the artifacts.
+  static void AddAnalysis(const nlohmann::json& unit, JobOutput& out) {
+    out.result["analysis"] = unit.at("analysis");
+    out.sim_steps += unit.at("sim_steps").get<std::int64_t>();
+    if (unit.at("svg").is_string()) {
+      out.artifacts.push_back({"distance.svg", "report", "image/svg+xml", unit.at("svg").get<std::string>(), ""});
     }
   }
 };

@@ -1,11 +1,13 @@
 // Writes a running job's progress and ETA to the store, at most every `interval_s`
-// (engines report from many threads, often). The ETA is elapsed·(1−f)/f once f ≥ 1 %.
+// (engines report from many threads, often), and sooner once the ETA has halved below an
+// interval. The ETA is elapsed·(1−f)/f once f ≥ 1 %.
 // A cancel requested through the store (another process, a restart) sets the flag.
 #pragma once
 
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <optional>
 #include <string>
 
 #include "service/store/job_leases.h"
@@ -33,6 +35,7 @@ class ProgressReporter {
   std::mutex mu_;
   std::chrono::steady_clock::time_point last_write_;
   double best_ = 0;
+  std::optional<double> written_eta_;  // the ETA of the last write, s
 };
 
 }  // namespace ra::service

@@ -31,7 +31,9 @@ struct TaskOptions {
   int max_attempts = kDefaultMaxAttempts;  // lease lapses before a task fails its job
   int threads = 0;           // task loops at once (0 = all cores); each task runs on one thread
   int items_per_task = 5;    // a rank job: episodes per task
-  double poll_s = 0.05;      // how often a coordinator looks for tasks finished elsewhere
+  // How often a coordinator looks for tasks finished elsewhere, s: only while the last
+  // ones run on other workers, and a short job's end waited up to 50 ms for it.
+  double poll_s = 0.01;
   FaultHold* fault = nullptr;  // test only (fault_hold.h): may hold a claimed task forever
 };
 
