@@ -121,10 +121,14 @@ Result<std::vector<nlohmann::json>> SideTaskRunner::RunTasks(const std::vector<n
   std::vector<nlohmann::json> all = side_.lead;
   all.insert(all.end(), specs.begin(), specs.end());
   all.insert(all.end(), side_.tail.begin(), side_.tail.end());
-  const auto own = static_cast<std::int64_t>(specs.size()), total = static_cast<std::int64_t>(all.size());
-  // The caller counts its own specs: the batch's progress scaled down to them.
+  const auto own = static_cast<std::int64_t>(specs.size());
+  // The caller counts its own specs. Side tasks are claimed first (the analysis) and last
+  // (the trajectories, each much shorter than an episode task), so the batch's count,
+  // capped at the caller's, is done a little early rather than late: scaling it down
+  // instead gave an ETA too long at the end, and a long poll in another process, which
+  // re-reads after half the ETA, saw the job's end up to 0.2 s after it.
   RA_ASSIGN_OR_RETURN(auto results, inner_.RunTasks(all, [&](int finished) {
-    if (progress) progress(static_cast<int>(own * finished / total));
+    if (progress) progress(static_cast<int>(std::min<std::int64_t>(own, finished)));
   }));
   const auto lead = static_cast<std::ptrdiff_t>(side_.lead.size());
   std::vector<nlohmann::json> side(std::make_move_iterator(results.begin()),
