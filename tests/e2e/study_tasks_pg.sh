@@ -16,14 +16,18 @@ e2e_init study
 fixture_database "$state" "study$$"
 
 # Two rewards inline; two speed levels and a budget level not reused give 2 × 3 × 2 = 12
-# agents of 2 000–4 000 training steps (the test runs under ASan too: kept small).
+# agents of 2 000–4 000 training steps; under the sanitizers (RA_SANITIZED, docs/build.md
+# "CI") 1 000–2 000, the smallest budgets a study takes: the same 12 agents and tasks, the
+# trainings (most of the test's CPU, twice over: both runs train them all) half as long.
+dqn='"dqn_checkpoints": [2000, 4000], "dqn_steps": 4000'
+[ -z "${RA_SANITIZED:-}" ] || dqn='"dqn_checkpoints": [1000, 2000], "dqn_steps": 2000'
 submit() {
   curl -sS --fail-with-body "$1/v1/jobs" -d '{"kind": "study",
     "rewards": [{"name": "survival", "source": "off_track ? 0 : 1"},
                 {"name": "centering", "source": "off_track ? -100 : 1 - abs(d)"}],
     "study": {"speed_ladder": {"axis": "speed", "levels": [10, 20]},
               "budget_ladder": {"axis": "iterations", "levels": [5, 10]},
-              "dqn_checkpoints": [2000, 4000], "dqn_steps": 4000, "train_seeds": 2,
+              '"$dqn"', "train_seeds": 2,
               "tracks": {"seed": 7, "count": 3}, "iterations": 20, "max_steps": 80, "bootstrap": 100}}' |
     json 'd["id"]'
 }

@@ -3,6 +3,7 @@
 // merges into the same results.json as a single-process run, apart from the CPU times.
 // And the study's config as a job reads it: defaults, round trip, field-named errors.
 #include <algorithm>
+#include <cstdlib>
 #include <memory>
 #include <random>
 
@@ -107,7 +108,12 @@ TEST(LadderStudyTasks, ShuffledTasksMergeIntoTheSingleProcessStudy) {
   ASSERT_TRUE(whole) << whole.error().message;
   // 2 speed levels + 1 budget level not reused (2000 steps at 10 m/s is the speed ladder's).
   EXPECT_EQ(whole->level_train_cpu_s.size(), 3u);
-  for (unsigned seed : {1u, 2u}) {
+  // Under the sanitizers (RA_SANITIZED, docs/build.md "CI") one shuffled order: each order
+  // is a whole study more, the costliest sanitized unit test with both, and the code it
+  // runs is the same; the Release pass checks the second order.
+  std::vector<unsigned> seeds{1u, 2u};
+  if (std::getenv("RA_SANITIZED") != nullptr) seeds.pop_back();
+  for (unsigned seed : seeds) {
     int episode_tasks = 0, trainings = 0;
     LadderStudyExecutors ex;
     ex.episodes = mcts::ShuffledTasks(2, seed, &episode_tasks);
