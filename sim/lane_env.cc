@@ -64,7 +64,12 @@ Observation LaneEnv::Reset(std::uint64_t seed) {
   std::uint64_t bits;
   std::memcpy(&bits, &delta, sizeof bits);
   SlipEntry& e = slip_cache_[(bits * 0x9E3779B97F4A7C15ULL) >> (64 - kSlipCacheBits)];
-  if (e.key == bits) return e;
+  if (e.key == bits) [[likely]] return e;
+  FillSlip(e, bits, delta);
+  return e;
+}
+
+void LaneEnv::FillSlip(SlipEntry& e, std::uint64_t bits, double delta) const {
   const BicycleParams params{config_.speed, config_.lf, config_.lr, config_.dt};
   e.key = bits;
   e.beta = SideSlip(delta, params);
@@ -77,7 +82,6 @@ Observation LaneEnv::Reset(std::uint64_t seed) {
   e.sin_chord = std::sin(e.beta + arc.half_turn);
   e.cos_turn = std::cos(2.0 * arc.half_turn);
   e.sin_turn = std::sin(2.0 * arc.half_turn);
-  return e;
 }
 
 std::pair<double, double> LaneEnv::Transition(int action) {
@@ -202,14 +206,17 @@ int LaneEnv::TransitRandom(Rng& rng, int steps, reward::StepVars* __restrict var
   }
   // A local copy: the reward inputs are doubles too, and writing them through a pointer
   // would make the compiler reload the member state after every store.
+  // The generator too: through the reference its state went back to memory every step.
   EnvState s = state_;
+  Rng r = rng;
   for (; h < steps && !s.terminated && !s.truncated; ++h) {
-    const int action = static_cast<int>(rng.Below(kNumActions));
+    const int action = static_cast<int>(r.Below(kNumActions));
     actions[h] = action;
     const auto [ddelta, progress] = TransitionOf(s, action);
     WriteVarsOf(s, vars[h], ddelta, progress);
   }
   state_ = s;
+  rng = r;
   return h;
 }
 

@@ -134,6 +134,8 @@ class LaneEnv {
   static constexpr int kSlipCacheBits = 8;
   static constexpr std::size_t kSlipCacheSize = std::size_t{1} << kSlipCacheBits;
   const SlipEntry& Slip(double delta);
+  // A cache miss: out of line and cold, so the step's hit path keeps its registers.
+  [[gnu::cold, gnu::noinline]] void FillSlip(SlipEntry& e, std::uint64_t bits, double delta) const;
   std::array<SlipEntry, kSlipCacheSize> slip_cache_{};
 
   std::shared_ptr<const Track> track_;
