@@ -1,5 +1,6 @@
 #include "sim/lane_env.h"
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -11,6 +12,7 @@
 #include "sim/angles.h"
 #include "sim/fast_atan2.h"
 #include "sim/episode.h"
+#include "sim/pure_pursuit.h"
 #include "test_tracks.h"
 
 namespace ra::sim {
@@ -50,6 +52,57 @@ TEST(LaneEnv, TransitThenEvaluateEqualsAdvanceBitForBit) {
   const StepOutcome once = fresh.Advance(0);
   EXPECT_EQ(again.reward, once.reward);
   EXPECT_EQ(a.state().x, fresh.state().x);
+}
+
+// The planner's random rollout (one function on a local state and generator) must be
+// Transit in a loop with the same draws: the same actions, reward inputs, end state and
+// generator state, bit for bit, whether or not the reward reads the lookahead (which
+// takes the looped path), and stopping where the episode ends.
+TEST(LaneEnv, TransitRandomEqualsTransitInALoop) {
+  for (const char* text : {"off_track ? -10 : (vx * cos(psi) - abs(d)) * 0.1 + kappa + progress + t",
+                           "look3 - abs(d)"}) {
+    auto r = reward::Compile(text);
+    ASSERT_TRUE(r) << text;
+    auto reward = std::make_shared<const reward::CompiledReward>(std::move(*r));
+    EnvConfig c;
+    for (std::uint64_t seed : {2u, 7u}) {
+      LaneEnv a = LaneEnv::ForSeed(seed, c, reward), b = LaneEnv::ForSeed(seed, c, reward);
+      Rng ra(seed + 11), rb(seed + 11);
+      int rollouts = 0, ended = 0;
+      while (!a.done() && rollouts < 400) {
+        const EnvState from = a.state();
+        std::array<reward::StepVars, 30> va{}, vb{};
+        std::array<int, 30> acts{};
+        const int n = a.TransitRandom(ra, 30, va.data(), acts.data());
+        b.Restore(from);
+        int m = 0;
+        for (; m < 30 && !b.done(); ++m) {
+          const int action = static_cast<int>(rb.Below(kNumActions));
+          ASSERT_EQ(acts[static_cast<std::size_t>(m)], action) << text << " step " << m;
+          b.Transit(action, &vb[static_cast<std::size_t>(m)]);
+          for (reward::VarMask bit = 0; bit < static_cast<reward::VarMask>(reward::kNumVars); ++bit) {
+            if (!(reward->UsedVariables() & (reward::VarMask{1} << bit))) continue;
+            ASSERT_EQ(va[static_cast<std::size_t>(m)].values[bit], vb[static_cast<std::size_t>(m)].values[bit])
+                << text << " step " << m << " var " << reward::kVarNames[bit];
+          }
+        }
+        ASSERT_EQ(n, m) << text;
+        ASSERT_EQ(a.state().x, b.state().x);
+        ASSERT_EQ(a.state().d, b.state().d);
+        ASSERT_EQ(a.state().proj_index, b.state().proj_index);
+        ASSERT_EQ(a.done(), b.done());
+        ended += a.done() ? 1 : 0;
+        // Carry on from the rollout's start with one pure-pursuit step (it keeps the
+        // lane), so the next rollout starts further along the track.
+        a.Restore(from);
+        a.Advance(PurePursuitAction(a));
+        ++rollouts;
+      }
+      EXPECT_EQ(ra.NextU64(), rb.NextU64());
+      EXPECT_GT(rollouts, 100);
+      EXPECT_GT(ended, 0);  // some rollouts left the lane before 30 steps
+    }
+  }
 }
 
 TEST(LaneEnv, ObservationOnHandBuiltConfiguration) {
