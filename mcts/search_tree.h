@@ -80,7 +80,7 @@ class SearchTree {
   const Node& root() const { return nodes_.front(); }
   // Node i's simulator state after its transition (the clone per node). Kept apart from
   // the nodes: selection reads only the statistics, and with the state in the node it
-  // walked three times the memory (docs/mcts.md, "Cheaper planner steps").
+  // walked three times the memory (docs/mcts.md, "Branches, caches and inlining").
   const sim::EnvState& state(int i) const { return states_[static_cast<std::size_t>(i)]; }
   int size() const { return static_cast<int>(nodes_.size()); }
 

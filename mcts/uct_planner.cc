@@ -241,7 +241,7 @@ int UctPlanner::SelectChild(const Node& parent, const Normalization& norm) const
   };
   // The first child with the highest score, chosen by masks rather than branches: which
   // child wins is the search's own coin toss, and the mispredicted branches cost more
-  // than the scores (docs/mcts.md, "Cheaper planner steps").
+  // than the scores (docs/mcts.md, "Branches, caches and inlining").
   static_assert(sim::kNumActions == 3);
   const int c0 = parent.children[0], c1 = parent.children[1], c2 = parent.children[2];
   const double s0 = score(c0), s1 = score(c1), s2 = score(c2);
